@@ -1,1 +1,10 @@
-# (placeholder: filled by its area)
+# imubench::truth: the motion script, its reference trajectory and the MuJoCo simulation that
+# turns it into a TruthStream. MuJoCo is a private dependency: no MuJoCo type in the headers.
+add_library(imubench_truth
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/motion.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/simulate.cpp)
+add_library(imubench::truth ALIAS imubench_truth)
+target_include_directories(imubench_truth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(imubench_truth PUBLIC imubench::core Eigen3::Eigen PRIVATE imubench_ext_mujoco)
+# the built-in model is found by its absolute source path (MuJoCo 2.2.2 loads MJCF from files only)
+target_compile_definitions(imubench_truth PRIVATE IMUBENCH_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

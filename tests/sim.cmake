@@ -1,1 +1,10 @@
-# (placeholder: filled by its area)
+# sim area: MuJoCo conventions, the motion script, and the truth stream's physical consistency.
+imubench_add_test(mujoco_conventions_test
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/conventions/mujoco_conventions_test.cpp
+  LIBS imubench::core imubench_ext_mujoco)
+imubench_add_test(motion_test
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/motion_test.cpp
+  LIBS imubench::truth)
+imubench_add_test(truth_consistency_test
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/truth_consistency_test.cpp
+  LIBS imubench::truth)

@@ -1,0 +1,320 @@
+#include "imubench/sim/motion.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+namespace imubench::sim {
+namespace {
+
+constexpr double kTimeTolerance_s = 1e-9;  // absorbs rounding in sums of phase durations
+
+template <class... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
+
+Phase phaseOf(const BasicPhase& spec) {
+  return std::visit(Overloaded{[](const RestPhase&) { return Phase::kRest; },
+                               [](const HandheldShakePhase&) { return Phase::kHandheld; },
+                               [](const PlacePhase&) { return Phase::kPlace; },
+                               [](const DeskRotationPhase&) { return Phase::kDeskRotation; },
+                               [](const PausePhase&) { return Phase::kPause; }},
+                    spec);
+}
+
+// the basic phase of a step, nothing for a repeat block
+std::optional<BasicPhase> asBasicPhase(const MotionStep& step) {
+  return std::visit(Overloaded{[](const RepeatBlock&) { return std::optional<BasicPhase>{}; },
+                               [](const auto& phase) { return std::optional<BasicPhase>{phase}; }},
+                    step);
+}
+
+double durationOf(const BasicPhase& spec) {
+  return std::visit([](const auto& p) { return p.duration_s; }, spec);
+}
+
+// splitmix64 (Steele, Lea, Flood 2014): a fixed, portable generator, so a seed gives the same
+// shake with every compiler.
+class SplitMix64 {
+ public:
+  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
+  std::uint64_t next() {
+    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+  }
+  /// uniform in [0, 1) from the top 53 bits
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+
+ private:
+  std::uint64_t state_;
+};
+
+// one stream per timeline segment, independent of the other segments
+SplitMix64 segmentStream(std::uint64_t seed, std::size_t segment_index) {
+  SplitMix64 mix(seed ^ (0xD1B54A32D192ED03ULL * (static_cast<std::uint64_t>(segment_index) + 1)));
+  return SplitMix64(mix.next());
+}
+
+/// A scalar and its first two time derivatives.
+struct Scalar2 {
+  double x = 0.0, dx = 0.0, ddx = 0.0;
+};
+
+// quintic smoothstep on [0, 1]: zero rate and acceleration at both ends
+Scalar2 quintic(double tau) {
+  tau = std::clamp(tau, 0.0, 1.0);
+  const double t2 = tau * tau, t3 = t2 * tau;
+  return {t3 * (10.0 - 15.0 * tau + 6.0 * t2), 30.0 * t2 * (1.0 - tau) * (1.0 - tau),
+          60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau)};
+}
+
+// Warped time of the shake: sigma' rises from 0 to 1 over the ramp (cubic smoothstep), stays 1,
+// and falls back to 0 at the end, with sigma'' = 0 at both ends and at the ramp joins (C2).
+Scalar2 warpedTime(double t, double duration, double ramp) {
+  auto rising = [ramp](double s) {  // s in [0, ramp]
+    const double x = s / ramp;
+    return Scalar2{ramp * (x * x * x - 0.5 * x * x * x * x), x * x * (3.0 - 2.0 * x),
+                   6.0 * x * (1.0 - x) / ramp};
+  };
+  if (t < ramp) return rising(t);
+  const double end = duration - ramp;  // sigma(duration), by symmetry of the two ramps
+  if (t > duration - ramp) {
+    const Scalar2 mirrored = rising(duration - t);
+    return {end - mirrored.x, mirrored.dx, -mirrored.ddx};
+  }
+  return {t - 0.5 * ramp, 1.0, 0.0};
+}
+
+/// Orientation with its body rate and body angular acceleration.
+struct Attitude {
+  Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d omega_B = Eigen::Vector3d::Zero();
+  Eigen::Vector3d alpha_B = Eigen::Vector3d::Zero();
+};
+
+// Q = Q_parent R(axis_B, a): for a body-fixed axis the rates compose as
+//   omega = R^T omega_p + a' u,   alpha = R^T alpha_p - a' u x (R^T omega_p) + a'' u.
+Attitude rotateAbout(const Attitude& parent, const Eigen::Vector3d& axis_B, const Scalar2& angle) {
+  const Eigen::AngleAxisd turn(angle.x, axis_B);
+  const Eigen::Matrix3d R_T = turn.toRotationMatrix().transpose();
+  const Eigen::Vector3d carried = R_T * parent.omega_B;
+  Attitude out;
+  out.q_WB = parent.q_WB * Eigen::Quaterniond(turn);
+  out.omega_B = carried + angle.dx * axis_B;
+  out.alpha_B = R_T * parent.alpha_B - angle.dx * axis_B.cross(carried) + angle.ddx * axis_B;
+  return out;
+}
+
+template <class Coeffs>
+Scalar2 sumOfSinusoids(const Coeffs& c, const Scalar2& u) {
+  double g = c.drift * u.x, dg = c.drift, ddg = 0.0;
+  for (int k = 0; k < Coeffs::kCount; ++k) {
+    const double arg = c.omega_rad_s[k] * u.x + c.phase_rad[k];
+    const double w = c.omega_rad_s[k];
+    g += c.amplitude[k] * (std::sin(arg) - std::sin(c.phase_rad[k]));
+    dg += c.amplitude[k] * w * std::cos(arg);
+    ddg -= c.amplitude[k] * w * w * std::sin(arg);
+  }
+  // chain rule through the warped time u(t)
+  return {g, dg * u.dx, ddg * u.dx * u.dx + dg * u.ddx};
+}
+
+}  // namespace
+
+void MotionScript::validate(const std::string& path, std::vector<std::string>& errors) const {
+  if (steps.empty()) errors.push_back(path + ".steps: must list at least one phase");
+  double t = 0.0;
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const std::string step_path = path + ".steps[" + std::to_string(i) + "]";
+    if (const auto* block = std::get_if<RepeatBlock>(&steps[i])) {
+      if (block->phases.empty()) errors.push_back(step_path + ".phases: must list at least one phase");
+      if (block->until_s < t - kTimeTolerance_s) {
+        errors.push_back(step_path + ".until_s = " + std::to_string(block->until_s) +
+                         ": must be >= " + std::to_string(t) + " s, where the block starts");
+      }
+      t = std::max(t, block->until_s);
+    } else {
+      t += durationOf(*asBasicPhase(steps[i]));
+    }
+  }
+}
+
+MotionScript paperDeskRotationScript(double until_s) {
+  MotionScript script;
+  script.steps = {RestPhase{5.0}, HandheldShakePhase{}, PlacePhase{}, PausePhase{10.0}};
+  RepeatBlock block;
+  block.until_s = until_s;
+  block.phases = {DeskRotationPhase{}, PausePhase{6.5}};
+  script.steps.emplace_back(std::move(block));
+  return script;
+}
+
+std::vector<TimedSegment> expandTimeline(const MotionScript& script) {
+  std::vector<TimedSegment> out;
+  double t = 0.0;
+  auto append = [&](const BasicPhase& spec, std::size_t step, int cycle) {
+    const double end = t + durationOf(spec);
+    out.push_back({t, end, phaseOf(spec), step, cycle, spec});
+    t = end;
+  };
+  for (std::size_t i = 0; i < script.steps.size(); ++i) {
+    const auto* block = std::get_if<RepeatBlock>(&script.steps[i]);
+    if (block == nullptr) {
+      append(*asBasicPhase(script.steps[i]), i, -1);
+      continue;
+    }
+    double cycle_s = 0.0;
+    for (const auto& p : block->phases) cycle_s += durationOf(p);
+    int cycle = 0;
+    while (cycle_s > 0.0 && t + cycle_s <= block->until_s + kTimeTolerance_s) {
+      for (const auto& p : block->phases) append(p, i, cycle);
+      ++cycle;
+    }
+    if (block->until_s - t <= kTimeTolerance_s) continue;
+    // fill up to until_s: extend a final pause of this block, else append one
+    if (cycle > 0 && out.back().phase == Phase::kPause) {
+      out.back().t_end_s = block->until_s;
+      std::get<PausePhase>(out.back().spec).duration_s = block->until_s - out.back().t_start_s;
+      t = block->until_s;
+    } else {
+      append(PausePhase{block->until_s - t}, i, cycle > 0 ? cycle - 1 : -1);
+    }
+  }
+  return out;
+}
+
+double totalDuration(const MotionScript& script) {
+  const auto timeline = expandTimeline(script);
+  return timeline.empty() ? 0.0 : timeline.back().t_end_s;
+}
+
+int totalTurns(const MotionScript& script) {
+  double turns = 0.0;
+  for (const auto& segment : expandTimeline(script)) {
+    if (const auto* r = std::get_if<DeskRotationPhase>(&segment.spec)) turns += r->turns;
+  }
+  return static_cast<int>(std::lround(turns));
+}
+
+Trajectory::Trajectory(const MotionScript& script, std::uint64_t seed, const Eigen::Vector3d& p_desk_W)
+    : segments_(expandTimeline(script)), p_desk_W_(p_desk_W) {
+  ReferenceState start;
+  start.p_W = p_desk_W;
+  data_.resize(segments_.size());
+  for (std::size_t i = 0; i < segments_.size(); ++i) {
+    data_[i].start = start;
+    if (const auto* shake = std::get_if<HandheldShakePhase>(&segments_[i].spec)) {
+      SplitMix64 rng = segmentStream(seed, i);
+      // each angle gets a third of the rate variance: two thirds of that as a drift of random
+      // sign (large excursions, through full turns), one third spread equally over the
+      // sinusoids (angle amplitude = rate amplitude / frequency)
+      const double rate_rms_per_angle = shake->rotation_rate_rms / std::sqrt(3.0);
+      const double rate_amplitude = rate_rms_per_angle * std::sqrt(2.0 / (3.0 * Sinusoids::kCount));
+      const double wobble_amplitude = shake->translation_rms_m * std::sqrt(2.0 / Sinusoids::kCount);
+      auto draw = [&](Sinusoids& s, double amplitude, bool per_rate) {
+        for (int k = 0; k < Sinusoids::kCount; ++k) {
+          // frequencies in [0.1, 1] bandwidth
+          s.omega_rad_s[k] = 2.0 * kPi * shake->bandwidth_hz * (0.1 + 0.9 * rng.uniform());
+          s.phase_rad[k] = 2.0 * kPi * rng.uniform();
+          s.amplitude[k] = per_rate ? amplitude / s.omega_rad_s[k] : amplitude;
+        }
+      };
+      for (auto& angle : data_[i].angle) {
+        draw(angle, rate_amplitude, true);
+        angle.drift = (rng.uniform() < 0.5 ? -1.0 : 1.0) * rate_rms_per_angle * std::sqrt(2.0 / 3.0);
+      }
+      for (auto& axis : data_[i].wobble) draw(axis, wobble_amplitude, false);
+    }
+    // the next segment starts at rest where this one ends
+    const ReferenceState end = evaluate(i, segments_[i].t_end_s - segments_[i].t_start_s);
+    start = ReferenceState{};
+    start.p_W = end.p_W;
+    start.q_WB = end.q_WB.normalized();
+  }
+}
+
+std::size_t Trajectory::segmentIndex(double t_s) const {
+  const auto it = std::upper_bound(segments_.begin(), segments_.end(), t_s,
+                                   [](double t, const TimedSegment& s) { return t < s.t_start_s; });
+  if (it == segments_.begin()) return 0;
+  return static_cast<std::size_t>(it - segments_.begin()) - 1;
+}
+
+ReferenceState Trajectory::at(double t_s) const {
+  if (segments_.empty()) {
+    ReferenceState rest;
+    rest.p_W = p_desk_W_;
+    return rest;
+  }
+  t_s = std::clamp(t_s, 0.0, duration());
+  const std::size_t i = segmentIndex(t_s);
+  return evaluate(i, std::min(t_s, segments_[i].t_end_s) - segments_[i].t_start_s);
+}
+
+Phase Trajectory::phaseAt(double t_s) const {
+  return segments_.empty() ? Phase::kRest : segments_[segmentIndex(t_s)].phase;
+}
+
+ReferenceState Trajectory::evaluate(std::size_t index, double t) const {
+  const TimedSegment& segment = segments_[index];
+  const Segment& data = data_[index];
+  const double duration = segment.t_end_s - segment.t_start_s;
+  ReferenceState out = data.start;
+  Attitude attitude{data.start.q_WB, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  auto setAttitude = [&out](const Attitude& a) {
+    out.q_WB = a.q_WB;
+    out.omega_B = a.omega_B;
+    out.alpha_B = a.alpha_B;
+  };
+
+  if (const auto* shake = std::get_if<HandheldShakePhase>(&segment.spec)) {
+    const double ramp = std::min(shake->ramp_s, 0.5 * duration);
+    const Scalar2 u = warpedTime(t, duration, ramp);
+    // yaw about the (vertical) body z, then pitch about y, then roll about x
+    const Eigen::Vector3d axes[3] = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(),
+                                     Eigen::Vector3d::UnitX()};
+    for (int k = 0; k < 3; ++k) attitude = rotateAbout(attitude, axes[k], sumOfSinusoids(data.angle[k], u));
+    setAttitude(attitude);
+    const Scalar2 lift = quintic(t / ramp);
+    out.p_W.z() += shake->lift_height_m * lift.x;
+    out.v_W.z() = shake->lift_height_m * lift.dx / ramp;
+    out.a_W.z() = shake->lift_height_m * lift.ddx / (ramp * ramp);
+    for (int k = 0; k < 3; ++k) {
+      const Scalar2 w = sumOfSinusoids(data.wobble[k], u);
+      out.p_W[k] += w.x;
+      out.v_W[k] += w.dx;
+      out.a_W[k] += w.ddx;
+    }
+  } else if (const auto* place = std::get_if<PlacePhase>(&segment.spec)) {
+    const Scalar2 s = quintic(t / duration);
+    const Eigen::Vector3d delta = p_desk_W_ - data.start.p_W;
+    out.p_W = data.start.p_W + s.x * delta;
+    out.v_W = (s.dx / duration) * delta;
+    out.a_W = (s.ddx / (duration * duration)) * delta;
+    const Eigen::Quaterniond q_target(Eigen::AngleAxisd(place->yaw, Eigen::Vector3d::UnitZ()));
+    const Eigen::AngleAxisd error(data.start.q_WB.conjugate() * q_target);  // shortest, angle in [0, pi]
+    if (error.angle() > 0.0) {
+      const double a = error.angle();
+      setAttitude(rotateAbout(attitude, error.axis(),
+                              {s.x * a, s.dx * a / duration, s.ddx * a / (duration * duration)}));
+    }
+  } else if (const auto* turn = std::get_if<DeskRotationPhase>(&segment.spec)) {
+    // rotating about the world vertical = about the body-fixed axis R0^T z
+    const double sign = turn->direction == DeskRotationPhase::Direction::kClockwise ? -1.0 : 1.0;
+    const double total = sign * 2.0 * kPi * turn->turns;
+    const double tau = std::clamp(t / duration, 0.0, 1.0);
+    const Scalar2 s{tau - std::sin(2.0 * kPi * tau) / (2.0 * kPi), 1.0 - std::cos(2.0 * kPi * tau),
+                    2.0 * kPi * std::sin(2.0 * kPi * tau)};
+    const Eigen::Vector3d axis_B = data.start.q_WB.conjugate() * Eigen::Vector3d::UnitZ();
+    setAttitude(rotateAbout(attitude, axis_B,
+                            {total * s.x, total * s.dx / duration, total * s.ddx / (duration * duration)}));
+  }
+  return out;
+}
+
+}  // namespace imubench::sim

@@ -1,0 +1,240 @@
+#include "imubench/sim/simulate.hpp"
+
+#include <mujoco/mujoco.h>
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+
+#ifndef IMUBENCH_MODELS_DIR
+#error "IMUBENCH_MODELS_DIR must name the models/ folder (set by sim/truth.cmake)"
+#endif
+
+namespace imubench::sim {
+namespace {
+
+// Warnings are read from mjData's counters after every step, so the handler only keeps MuJoCo
+// from writing MUJOCO_LOG.TXT. Errors become exceptions; the model and data are freed by RAII.
+void ignoreWarning(const char*) {}
+[[noreturn]] void throwError(const char* message) {
+  throw std::runtime_error(std::string("MuJoCo error: ") + message);
+}
+void installHandlers() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mju_user_warning = ignoreWarning;
+    mju_user_error = throwError;
+  });
+}
+
+struct ModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct DataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+
+const char* warningName(int i) {
+  switch (i) {
+    case mjWARN_INERTIA: return "singular inertia";
+    case mjWARN_CONTACTFULL: return "contact list full";
+    case mjWARN_CNSTRFULL: return "constraint list full";
+    case mjWARN_VGEOMFULL: return "visual geom list full";
+    case mjWARN_BADQPOS: return "bad number in qpos";
+    case mjWARN_BADQVEL: return "bad number in qvel";
+    case mjWARN_BADQACC: return "bad number in qacc";
+    case mjWARN_BADCTRL: return "bad number in ctrl";
+    default: return "unknown warning";
+  }
+}
+
+/// Where the module's state and sensors live in mjModel/mjData.
+struct ModuleLayout {
+  int body = -1;
+  int qpos = -1;  ///< free joint: position (3) then quaternion w, x, y, z (4)
+  int qvel = -1;  ///< free joint: linear velocity in W (3) then angular velocity in B (3)
+  int quat = -1, gyro = -1, acc = -1, mag = -1, pos = -1;  ///< sensordata addresses
+};
+
+ModuleLayout findModule(const mjModel* m, const std::string& file) {
+  auto fail = [&file](const std::string& what) {
+    throw std::runtime_error("model " + file + ": " + what);
+  };
+  ModuleLayout layout;
+  const int site = mj_name2id(m, mjOBJ_SITE, "imu");
+  if (site < 0) fail("no site named \"imu\"");
+  layout.body = m->site_bodyid[site];
+  const int joint = m->body_jntadr[layout.body];
+  if (joint < 0 || m->body_jntnum[layout.body] != 1 || m->jnt_type[joint] != mjJNT_FREE) {
+    fail("the body of site \"imu\" must have exactly one free joint");
+  }
+  layout.qpos = m->jnt_qposadr[joint];
+  layout.qvel = m->jnt_dofadr[joint];
+  // the controller tracks the body origin and pushes at the centre of mass: both must be the site
+  const Eigen::Map<const Eigen::Vector3d> site_pos(m->site_pos + 3 * site);
+  const Eigen::Map<const Eigen::Vector3d> com_pos(m->body_ipos + 3 * layout.body);
+  const Eigen::Map<const Eigen::Vector4d> site_quat(m->site_quat + 4 * site);
+  if (site_pos.norm() > 1e-9 || com_pos.norm() > 1e-9 ||
+      (site_quat - Eigen::Vector4d(1.0, 0.0, 0.0, 0.0)).norm() > 1e-9) {
+    fail("site \"imu\" must sit at its body's origin and centre of mass, axes aligned");
+  }
+  auto sensor = [&](int type, const char* name) {
+    for (int i = 0; i < m->nsensor; ++i) {
+      if (m->sensor_type[i] == type && m->sensor_objtype[i] == mjOBJ_SITE && m->sensor_objid[i] == site) {
+        return m->sensor_adr[i];
+      }
+    }
+    fail(std::string("no ") + name + " sensor on site \"imu\"");
+    return -1;
+  };
+  layout.quat = sensor(mjSENS_FRAMEQUAT, "framequat");
+  layout.gyro = sensor(mjSENS_GYRO, "gyro");
+  layout.acc = sensor(mjSENS_ACCELEROMETER, "accelerometer");
+  layout.mag = sensor(mjSENS_MAGNETOMETER, "magnetometer");
+  layout.pos = sensor(mjSENS_FRAMEPOS, "framepos");
+  return layout;
+}
+
+/// Shortest rotation vector of q (rad).
+Eigen::Vector3d rotationVector(const Eigen::Quaterniond& q) {
+  const Eigen::AngleAxisd aa(q);
+  return aa.angle() * aa.axis();
+}
+
+}  // namespace
+
+void SimParams::validate(const std::string& path, std::vector<std::string>& errors) const {
+  if (!(physics_dt_s > 0.0) || !(sample_rate_hz > 0.0)) return;  // the ranges report these
+  const double ratio = 1.0 / (physics_dt_s * sample_rate_hz);
+  const double steps = std::round(ratio);
+  if (steps < 1.0 || std::abs(ratio - steps) > 1e-9 * ratio) {
+    errors.push_back(path + ".sample_rate_hz = " + std::to_string(sample_rate_hz) +
+                     ": must divide the physics rate 1/physics_dt_s = " + std::to_string(1.0 / physics_dt_s) +
+                     " Hz evenly");
+  }
+  // explicit PD on a semi-implicit Euler step: keep omega_n dt small for stability and accuracy
+  const double omega_dt = 2.0 * kPi * tracking_bandwidth_hz * physics_dt_s;
+  if (omega_dt > 0.2) {
+    errors.push_back(path + ".tracking_bandwidth_hz = " + std::to_string(tracking_bandwidth_hz) +
+                     ": must be <= " + std::to_string(0.2 / (2.0 * kPi * physics_dt_s)) +
+                     " Hz at physics_dt_s = " + std::to_string(physics_dt_s));
+  }
+}
+
+std::int64_t SimParams::stepsPerSample() const {
+  return std::llround(1.0 / (physics_dt_s * sample_rate_hz));
+}
+
+std::string defaultModelFile() { return std::string(IMUBENCH_MODELS_DIR) + "/imu_module.xml"; }
+
+TruthStream simulate(const MotionScript& script, const Environment& env, const SimParams& params,
+                     std::uint64_t seed, SimStats* stats) {
+  std::vector<std::string> errors;
+  params.validate("sim", errors);
+  if (!errors.empty()) throw std::invalid_argument(errors.front());
+  installHandlers();
+
+  // load the model and override the environment and time step
+  const std::string file = params.model_file.empty() ? defaultModelFile() : params.model_file;
+  char load_error[1000] = "";
+  std::unique_ptr<mjModel, ModelDeleter> model(mj_loadXML(file.c_str(), nullptr, load_error, sizeof load_error));
+  if (!model) throw std::runtime_error("cannot load MuJoCo model " + file + ": " + load_error);
+  mjModel* m = model.get();
+  const ModuleLayout layout = findModule(m, file);
+  m->opt.timestep = params.physics_dt_s;
+  Eigen::Map<Eigen::Vector3d>(m->opt.gravity) = env.g_W();
+  Eigen::Map<Eigen::Vector3d>(m->opt.magnetic) = env.m_W();
+  std::unique_ptr<mjData, DataDeleter> data(mj_makeData(m));
+  mjData* d = data.get();
+
+  const Eigen::Vector3d p_desk_W(m->qpos0[layout.qpos], m->qpos0[layout.qpos + 1], m->qpos0[layout.qpos + 2]);
+  const Trajectory trajectory(script, seed, p_desk_W);
+
+  // start exactly on the reference, at rest
+  const ReferenceState start = trajectory.at(0.0);
+  Eigen::Map<Eigen::Vector3d>(d->qpos + layout.qpos) = start.p_W;
+  Eigen::Map<Eigen::Vector4d>(d->qpos + layout.qpos + 3) =
+      Eigen::Vector4d(start.q_WB.w(), start.q_WB.x(), start.q_WB.y(), start.q_WB.z());
+
+  // controller constants: inertia in B, PD gains as a second-order system per axis
+  const double mass = m->body_mass[layout.body];
+  const Eigen::Quaterniond q_BI(m->body_iquat[4 * layout.body], m->body_iquat[4 * layout.body + 1],
+                                m->body_iquat[4 * layout.body + 2], m->body_iquat[4 * layout.body + 3]);
+  const Eigen::Matrix3d R_BI = q_BI.toRotationMatrix();
+  const Eigen::Matrix3d inertia_B =
+      R_BI * Eigen::Map<const Eigen::Vector3d>(m->body_inertia + 3 * layout.body).asDiagonal() * R_BI.transpose();
+  const double omega_n = 2.0 * kPi * params.tracking_bandwidth_hz;
+  const double kp = omega_n * omega_n;
+  const double kd = 2.0 * params.tracking_damping_ratio * omega_n;
+  const Eigen::Vector3d g_W = env.g_W();
+
+  const double dt = params.physics_dt_s;
+  const std::int64_t steps_per_sample = params.stepsPerSample();
+  const auto n_samples =
+      static_cast<std::int64_t>(std::floor(trajectory.duration() * params.sample_rate_hz + 1e-9)) + 1;
+  const std::int64_t n_steps = (n_samples - 1) * steps_per_sample + 1;
+
+  TruthStream truth;
+  truth.reserve(static_cast<std::size_t>(n_samples));
+  SimStats local;
+  const auto wall_start = std::chrono::steady_clock::now();
+  Eigen::Map<Eigen::Vector3d> force_out(d->xfrc_applied + 6 * layout.body);
+  Eigen::Map<Eigen::Vector3d> torque_out(d->xfrc_applied + 6 * layout.body + 3);
+  for (std::int64_t k = 0; k < n_steps; ++k) {
+    const double t = static_cast<double>(k) * dt;  // not d->time, which a reset would rewind
+    const ReferenceState ref = trajectory.at(t);
+    mj_step1(m, d);
+
+    // state at t (mj_step1 leaves qpos/qvel untouched)
+    const Eigen::Vector3d p_W(d->qpos + layout.qpos);
+    const Eigen::Quaterniond q_WB(d->qpos[layout.qpos + 3], d->qpos[layout.qpos + 4],
+                                  d->qpos[layout.qpos + 5], d->qpos[layout.qpos + 6]);
+    const Eigen::Vector3d v_W(d->qvel + layout.qvel);
+    const Eigen::Vector3d omega_B(d->qvel + layout.qvel + 3);
+
+    // translation: feedforward m (a_ref - g) plus PD
+    const Eigen::Vector3d force_W =
+        mass * (ref.a_W + kp * (ref.p_W - p_W) + kd * (ref.v_W - v_W) - g_W);
+    // rotation: reference rates carried into the current body frame, PD on the attitude error
+    const Eigen::Quaterniond q_err = q_WB.conjugate() * ref.q_WB;  // reference B in current B
+    const Eigen::Matrix3d R_err = q_err.toRotationMatrix();
+    const Eigen::Vector3d alpha_cmd_B =
+        R_err * ref.alpha_B + kp * rotationVector(q_err) + kd * (R_err * ref.omega_B - omega_B);
+    const Eigen::Vector3d torque_B = inertia_B * alpha_cmd_B + omega_B.cross(inertia_B * omega_B);
+    force_out = force_W;
+    torque_out = q_WB * torque_B;
+
+    local.max_tracking_error_m = std::max(local.max_tracking_error_m, (ref.p_W - p_W).norm());
+    local.max_tracking_error_rad = std::max(local.max_tracking_error_rad, q_WB.angularDistance(ref.q_WB));
+
+    mj_step2(m, d);
+    for (int w = 0; w < mjNWARNING; ++w) {
+      if (d->warning[w].number > 0) {
+        throw std::runtime_error("MuJoCo became unstable at t = " + std::to_string(t) + " s (" +
+                                 warningName(w) + "); try a smaller physics_dt_s or tracking_bandwidth_hz");
+      }
+    }
+
+    // all sensors now hold the state at t (see simulate.hpp)
+    if (k % steps_per_sample == 0) {
+      const mjtNum* s = d->sensordata;
+      TruthSample sample;
+      sample.t_s = static_cast<double>(k / steps_per_sample) / params.sample_rate_hz;
+      sample.q_WB = Eigen::Quaterniond(s[layout.quat], s[layout.quat + 1], s[layout.quat + 2], s[layout.quat + 3]);
+      sample.omega_B = Eigen::Vector3d(s + layout.gyro);
+      sample.f_B = Eigen::Vector3d(s + layout.acc);
+      sample.h_B = Eigen::Vector3d(s + layout.mag);
+      sample.p_W = Eigen::Vector3d(s + layout.pos);
+      sample.phase = trajectory.phaseAt(sample.t_s);
+      truth.push_back(sample);
+    }
+  }
+  local.physics_steps = n_steps;
+  local.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  if (stats != nullptr) *stats = local;
+  return truth;
+}
+
+}  // namespace imubench::sim
