@@ -1,1 +1,8 @@
-# (placeholder: filled by its area)
+# imubench::sensor: the MEMS error model, a pure function of (truth stream, params, seed).
+# Links imubench::core and Eigen only (no MuJoCo).
+add_library(imubench_sensor
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/rng.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/sensor_model.cpp)
+add_library(imubench::sensor ALIAS imubench_sensor)
+target_include_directories(imubench_sensor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(imubench_sensor PUBLIC imubench::core)
