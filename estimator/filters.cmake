@@ -1,1 +1,9 @@
-# (placeholder: filled by its area)
+# Attitude filters and the composed estimators: the complementary core (eqs. 8-11), Mahony and
+# Madgwick baselines, the paper's estimator and the registry that names them.
+target_sources(imubench_estimator PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/attitude_init.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/complementary.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/mahony.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/madgwick.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/paper_estimator.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/registry.cpp)

@@ -1,1 +1,23 @@
-# (placeholder: filled by its area)
+# Tests of the attitude filters and the composed estimators (estimator/filters.cmake).
+imubench_add_test(complementary_test
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/complementary_test.cpp LIBS imubench::estimator)
+imubench_add_test(madgwick_test
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/madgwick_test.cpp LIBS imubench::estimator)
+imubench_add_test(paper_estimator_test
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/paper_estimator_test.cpp LIBS imubench::estimator)
+imubench_add_test(estimator_properties_test
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/properties/estimator_properties_test.cpp
+  LIBS imubench::estimator)
+
+# The estimator library links Eigen only (style.md rule 1): checked on the generated link lists.
+add_test(NAME estimator_purity
+  COMMAND ${CMAKE_COMMAND}
+    "-DESTIMATOR_LIBS=$<JOIN:$<TARGET_PROPERTY:imubench_estimator,LINK_LIBRARIES>,|>|$<JOIN:$<TARGET_PROPERTY:imubench_estimator,INTERFACE_LINK_LIBRARIES>,|>"
+    "-DCORE_LIBS=$<JOIN:$<TARGET_PROPERTY:imubench_core,INTERFACE_LINK_LIBRARIES>,|>"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/estimator_purity/check_links.cmake)
+
+if(IMUBENCH_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(estimator_bench ${CMAKE_CURRENT_SOURCE_DIR}/bench/estimator_bench.cpp)
+  target_link_libraries(estimator_bench PRIVATE imubench::estimator benchmark::benchmark_main)
+endif()

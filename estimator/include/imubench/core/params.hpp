@@ -81,9 +81,16 @@ inline std::string Range::describe() const {
   };
   const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
   if (!has_lo && !has_hi) return "any finite number";
-  if (has_lo && !has_hi) return (lo_open ? "> " : ">= ") + num(lo);
-  if (!has_lo && has_hi) return (hi_open ? "< " : "<= ") + num(hi);
-  return std::string(lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]");
+  std::string out;
+  if (has_lo && !has_hi) {
+    out.append(lo_open ? "> " : ">= ").append(num(lo));
+  } else if (!has_lo) {
+    out.append(hi_open ? "< " : "<= ").append(num(hi));
+  } else {
+    out.append(lo_open ? "(" : "[").append(num(lo)).append(", ").append(num(hi));
+    out.append(hi_open ? ")" : "]");
+  }
+  return out;
 }
 
 }  // namespace imubench

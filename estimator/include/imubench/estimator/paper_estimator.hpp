@@ -1,0 +1,142 @@
+#pragma once
+// The `paper` estimator (Cai et al. 2020): gyro-bias tracking, dynamic magnetometer calibration
+// by EKF, a calibration-done gate and the trust-weighted complementary filter, per sample:
+//
+//   1. b^ = BiasTracker(ω~, f~)                       (eqs. 1-3),   ω^ = ω~ − b^
+//   2. MagEkf: initialise on the first m~, afterwards predict(ω^ of this interval, Δt), update(m~)
+//                                                       (eqs. 4-7)
+//   3. ĥ = W^⁻¹ (m~ − V^) (eq. 5, "the calibrated magnetometer value" of eq. 11; default) or the
+//      EKF's field state h (option field_source)
+//   4. CalibrationGate on ‖ĥ‖ (section 3.2)
+//   5. complementary filter (eqs. 8-11, complementary.hpp) with ω^, f~ and, once the gate is open,
+//      n̂ = ĥ/‖ĥ‖; before that K_p,m0 = K_i,m = 0 (six-axis: the field does not enter at all).
+//
+// [decision] heading when the gate opens (on_gate_open):
+//   jump (default): right after that sample's step the heading is set to the magnetic heading of ĥ,
+//     inclination kept, I_m cleared; diagnostic heading_reset = 1 on that sample. One labelled
+//     discontinuity, instead of a slow transient that would leak into the heading reference segment.
+//   catch_up: K_p,m0 multiplied by catch_up_gain_factor for catch_up_time_s.
+//   none: the plain gains.
+// [decision] M of eq. 11 (field_norm_reference): fixed = fusion.field_norm_uT (paper, default) or
+//   at_gate = ‖ĥ‖ at the sample the gate opens (consistent with any EKF scale gauge).
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "imubench/estimator/attitude_init.hpp"
+#include "imubench/estimator/bias_tracker.hpp"
+#include "imubench/estimator/calibration_gate.hpp"
+#include "imubench/estimator/complementary.hpp"
+#include "imubench/estimator/estimator.hpp"
+#include "imubench/estimator/mag_ekf.hpp"
+
+namespace imubench {
+
+struct PaperEstimatorParams {
+  enum class FieldSource { kCorrected, kEkfState };
+  enum class GateOpenHeading { kJump, kCatchUp, kNone };
+  enum class FieldNormReference { kFixed, kAtGate };
+
+  BiasTrackerParams bias_tracker;   ///< eqs. 1-3
+  MagEkfParams mag_ekf;             ///< eqs. 4-7
+  CalibrationGateParams gate;       ///< section 3.2
+  ComplementaryParams fusion;       ///< eqs. 8-11
+  FieldSource field_source = FieldSource::kCorrected;  ///< ĥ = W^⁻¹(m~ − V^) or the EKF's h
+  GateOpenHeading on_gate_open = GateOpenHeading::kJump;  ///< heading when the gate opens
+  double catch_up_gain_factor = 10.0;  ///< catch_up: factor on K_p,m0 (-)
+  double catch_up_time_s = 10.0;       ///< catch_up: how long the factor applies (s)
+  FieldNormReference field_norm_reference = FieldNormReference::kFixed;  ///< M of eq. 11
+  InitialAttitude initial_attitude = InitialAttitude::kFirstSample;  ///< yaw from ĥ of sample 0
+
+  template <class V>
+  void visit(V& v) {
+    v.group("bias_tracker", bias_tracker);
+    v.group("mag_ekf", mag_ekf);
+    v.group("gate", gate);
+    v.group("fusion", fusion);
+    v.choice(Choice<FieldSource>{"field_source",
+                                 {{"corrected", FieldSource::kCorrected},
+                                  {"ekf_state", FieldSource::kEkfState}},
+                                 "field for the fusion: W^-1 (m - V) (eq. 5) or the EKF's h state"},
+             field_source);
+    v.choice(Choice<GateOpenHeading>{"on_gate_open",
+                                     {{"jump", GateOpenHeading::kJump},
+                                      {"catch_up", GateOpenHeading::kCatchUp},
+                                      {"none", GateOpenHeading::kNone}},
+                                     "heading when the gate opens: set to the magnetic heading, "
+                                     "high field gain for a while, or nothing"},
+             on_gate_open);
+    v.value({"catch_up_gain_factor", "-", 1.0, Range::atLeast(1), "catch_up: factor on kp_m"},
+            catch_up_gain_factor);
+    v.value({"catch_up_time_s", "s", 1.0, Range::atLeast(0), "catch_up: duration"}, catch_up_time_s);
+    v.choice(Choice<FieldNormReference>{"field_norm_reference",
+                                        {{"fixed", FieldNormReference::kFixed},
+                                         {"at_gate", FieldNormReference::kAtGate}},
+                                        "M of eq. 11: fusion.field_norm_uT, or |h| when the gate opens"},
+             field_norm_reference);
+    visitInitialAttitude(v, initial_attitude);
+  }
+
+  void validate(const std::string& path, std::vector<std::string>& errors) const;
+};
+
+/// The fusion stage's state: the complementary filter plus what the gate opening set in motion.
+struct PaperFusionState {
+  ComplementaryState filter;
+  bool heading_reset_pending = false;  ///< jump requested, waiting for a usable ĥ
+  double catch_up_remaining_s = 0.0;   ///< catch_up time left (s)
+  double field_norm_ref_uT = 0.0;      ///< M of eq. 11 in use (uT)
+};
+
+/// Everything that evolves, so that a run can be dumped, restored and diffed.
+struct PaperEstimatorState {
+  BiasTracker::State bias_tracker;
+  MagEkf::State mag_ekf;
+  CalibrationGate::State gate;
+  PaperFusionState fusion;
+};
+
+/// What the last step saw (besides what the state holds).
+struct PaperEstimatorDiagnostics {
+  ComplementaryDiagnostics fusion;
+  double field_norm_uT = 0.0;       ///< ‖ĥ‖ (uT)
+  bool ekf_update_rejected = false;
+  bool heading_reset = false;       ///< the heading was set to the magnetic heading this sample
+  bool mag_rejected = false;        ///< m~ zero or non-finite (or ĥ non-finite): field not used
+};
+
+class PaperEstimator final : public Estimator {
+ public:
+  explicit PaperEstimator(const PaperEstimatorParams& params);
+
+  void reset() override;
+  void step(const ImuSample& sample, double dt_s) override;
+  Eigen::Quaterniond q_WB() const override { return fusion_.filter.q_WB; }
+  std::span<const std::string_view> diagnosticNames() const override;
+  void diagnostics(std::span<double> out) const override;
+
+  PaperEstimatorState state() const;
+  void setState(const PaperEstimatorState& state);
+
+  const BiasTracker& biasTracker() const { return bias_tracker_; }
+  const MagEkf& magEkf() const { return mag_ekf_; }
+  const CalibrationGate& gate() const { return gate_; }
+  const PaperEstimatorDiagnostics& lastDiagnostics() const { return diag_; }
+
+ private:
+  void onGateOpen(double field_norm_uT);
+
+  PaperEstimatorParams params_;
+  ComplementaryCoeffs fusion_coeffs_;
+  BiasTracker bias_tracker_;
+  MagEkf mag_ekf_;
+  CalibrationGate gate_;
+  PaperFusionState fusion_;
+  PaperEstimatorDiagnostics diag_;
+};
+
+}  // namespace imubench

@@ -1,0 +1,83 @@
+#include "imubench/estimator/complementary.hpp"
+
+#include <cmath>
+
+#include "imubench/estimator/attitude_init.hpp"
+#include "imubench/estimator/quaternion.hpp"
+
+namespace imubench {
+
+Eigen::Vector3d accError(const Eigen::Quaterniond& q_WB, const Eigen::Vector3d& a_hat_B) {
+  const Eigen::Vector3d v_hat_B = q_WB.conjugate() * Eigen::Vector3d::UnitZ();
+  return a_hat_B.cross(v_hat_B);
+}
+
+Eigen::Vector3d magError(const Eigen::Quaterniond& q_WB, const Eigen::Vector3d& n_hat_B,
+                         double declination_rad) {
+  const Eigen::Vector3d h_W = q_WB * n_hat_B;
+  const double horizontal = std::hypot(h_W.x(), h_W.y());
+  const Eigen::Vector3d b_W(horizontal * std::sin(declination_rad),
+                            horizontal * std::cos(declination_rad), h_W.z());
+  const Eigen::Vector3d w_hat_B = q_WB.conjugate() * b_W;
+  return n_hat_B.cross(w_hat_B);
+}
+
+Eigen::Vector3d verticalComponent(const Eigen::Quaterniond& q_WB, const Eigen::Vector3d& e_B) {
+  const Eigen::Vector3d v_hat_B = q_WB.conjugate() * Eigen::Vector3d::UnitZ();
+  return e_B.dot(v_hat_B) * v_hat_B;
+}
+
+ComplementaryCoeffs ComplementaryCoeffs::fromParams(const ComplementaryParams& p) {
+  ComplementaryCoeffs c;
+  c.kp_a = p.kp_a;
+  c.ki_a = p.ki_a;
+  c.kp_m = p.kp_m;
+  c.ki_m = p.ki_m;
+  c.lambda_a = p.lambda_a;
+  c.lambda_m = p.lambda_m;
+  c.gravity_mps2 = p.gravity_mps2;
+  c.field_norm_uT = p.field_norm_uT;
+  c.declination_rad = p.declination_rad;
+  c.heading_only_mag = p.heading_only_mag;
+  return c;
+}
+
+Eigen::Vector3d integralCorrection(const ComplementaryCoeffs& c, const ComplementaryState& s) {
+  return c.ki_a * s.integral_a_B + c.ki_m * s.integral_m_B;
+}
+
+void complementaryStep(const ComplementaryCoeffs& c, const Eigen::Vector3d& omega_B,
+                       const Eigen::Vector3d& f_B, const Eigen::Vector3d* h_B, double dt_s,
+                       ComplementaryState& s, ComplementaryDiagnostics& d) {
+  d = ComplementaryDiagnostics{};
+  Eigen::Vector3d omega_c_B = Eigen::Vector3d::Zero();
+
+  // accelerometer: error at the previous attitude, trust (8, 9), PI term (10)
+  d.acc_rejected = !usableDirection(f_B);
+  if (!d.acc_rejected) {
+    const double f_norm = f_B.norm();
+    d.e_a_B = accError(s.q_WB, f_B / f_norm);
+    d.xi_a = accTrust(f_norm, c.gravity_mps2, c.lambda_a);
+    s.integral_a_B += d.e_a_B * dt_s;
+    omega_c_B += c.kp_a * d.xi_a * d.e_a_B;
+  }
+
+  // field: the same with trust (11); absent in six-axis mode
+  if (h_B != nullptr) {
+    d.mag_rejected = !usableDirection(*h_B);
+    if (!d.mag_rejected) {
+      const double h_norm = h_B->norm();
+      d.e_m_B = magError(s.q_WB, *h_B / h_norm, c.declination_rad);
+      if (c.heading_only_mag) d.e_m_B = verticalComponent(s.q_WB, d.e_m_B);
+      d.xi_m = magTrust(h_norm, c.field_norm_uT, c.lambda_m);
+      s.integral_m_B += d.e_m_B * dt_s;
+      omega_c_B += c.kp_m * d.xi_m * d.e_m_B;
+    }
+  }
+
+  omega_c_B += integralCorrection(c, s);
+  d.omega_c_B = omega_c_B;
+  s.q_WB = integrateBodyRate(s.q_WB, omega_B + omega_c_B, dt_s);
+}
+
+}  // namespace imubench

@@ -1,0 +1,146 @@
+#include "imubench/estimator/paper_estimator.hpp"
+
+#include <algorithm>
+#include <array>
+
+namespace imubench {
+namespace {
+
+constexpr std::array<std::string_view, 26> kNames = {
+    "gyro_bias_x_radps", "gyro_bias_y_radps", "gyro_bias_z_radps",
+    "hard_iron_x_uT", "hard_iron_y_uT", "hard_iron_z_uT",
+    "soft_iron_00", "soft_iron_01", "soft_iron_02",
+    "soft_iron_10", "soft_iron_11", "soft_iron_12",
+    "soft_iron_20", "soft_iron_21", "soft_iron_22",
+    "field_norm_uT", "xi_a", "xi_m", "mag_calibrated", "still", "gate_rms_uT", "observability",
+    "ekf_update_rejected", "heading_reset", "acc_rejected", "mag_rejected"};
+
+double flag(bool b) { return b ? 1.0 : 0.0; }
+
+}  // namespace
+
+void PaperEstimatorParams::validate(const std::string& path, std::vector<std::string>& errors) const {
+  mag_ekf.validate(path + ".mag_ekf", errors);
+}
+
+PaperEstimator::PaperEstimator(const PaperEstimatorParams& params)
+    : params_(params),
+      fusion_coeffs_(ComplementaryCoeffs::fromParams(params.fusion)),
+      bias_tracker_(params.bias_tracker),
+      mag_ekf_(params.mag_ekf),
+      gate_(params.gate) {
+  reset();
+}
+
+void PaperEstimator::reset() {
+  bias_tracker_.reset();
+  mag_ekf_.reset();
+  gate_.reset();
+  fusion_ = PaperFusionState{};
+  fusion_.field_norm_ref_uT = params_.fusion.field_norm_uT;
+  diag_ = PaperEstimatorDiagnostics{};
+}
+
+void PaperEstimator::onGateOpen(double field_norm_uT) {
+  using H = PaperEstimatorParams::GateOpenHeading;
+  if (params_.on_gate_open == H::kJump) fusion_.heading_reset_pending = true;
+  if (params_.on_gate_open == H::kCatchUp) fusion_.catch_up_remaining_s = params_.catch_up_time_s;
+  if (params_.field_norm_reference == PaperEstimatorParams::FieldNormReference::kAtGate) {
+    fusion_.field_norm_ref_uT = field_norm_uT;
+  }
+}
+
+void PaperEstimator::step(const ImuSample& sample, double dt_s) {
+  diag_ = PaperEstimatorDiagnostics{};
+
+  // 1. gyro bias (eqs. 1-3)
+  const Eigen::Vector3d omega_B = sample.gyr_B - bias_tracker_.update(sample.gyr_B, sample.acc_B, dt_s);
+
+  // 2. magnetometer EKF (eqs. 4-7): the rate of the interval that ends at this m~. A zero or
+  // non-finite reading is a sensor fault, not a field: it is neither fused nor used below.
+  const bool mag_usable = usableDirection(sample.mag_B);
+  if (!mag_ekf_.initialized()) {
+    if (mag_usable) mag_ekf_.initialize(sample.mag_B);
+  } else {
+    mag_ekf_.predict(omega_B, dt_s);
+    if (mag_usable) mag_ekf_.update(sample.mag_B);
+  }
+  diag_.ekf_update_rejected = mag_ekf_.flags().update_rejected;
+
+  // 3. calibrated field and 4. the gate on its norm
+  const Eigen::Vector3d h_B = params_.field_source == PaperEstimatorParams::FieldSource::kCorrected
+                                  ? mag_ekf_.correct(sample.mag_B)
+                                  : mag_ekf_.field_B();
+  const bool field_usable = mag_usable && mag_ekf_.initialized() && h_B.allFinite();
+  diag_.field_norm_uT = field_usable ? h_B.norm() : 0.0;
+  diag_.mag_rejected = !field_usable;
+  if (field_usable) {
+    const bool was_open = gate_.calibrated();
+    // the observability is an eigenvalue of a PSD matrix: round-off below 0 means 0
+    if (gate_.update(diag_.field_norm_uT, dt_s, std::max(0.0, mag_ekf_.observability())) && !was_open) {
+      onGateOpen(diag_.field_norm_uT);
+    }
+  }
+  const Eigen::Vector3d* field_B = field_usable ? &h_B : nullptr;
+
+  if (initializeOnFirstSample(params_.initial_attitude, sample.acc_B, field_B,
+                              params_.fusion.declination_rad, fusion_.filter.initialized,
+                              fusion_.filter.q_WB)) {
+    return;
+  }
+
+  // 5. complementary filter (eqs. 8-11); six-axis until the gate opens
+  ComplementaryCoeffs coeffs = fusion_coeffs_;
+  coeffs.field_norm_uT = fusion_.field_norm_ref_uT;
+  if (fusion_.catch_up_remaining_s > 0.0) {
+    coeffs.kp_m *= params_.catch_up_gain_factor;
+    fusion_.catch_up_remaining_s -= dt_s;
+  }
+  complementaryStep(coeffs, omega_B, sample.acc_B, gate_.calibrated() ? field_B : nullptr, dt_s,
+                    fusion_.filter, diag_.fusion);
+
+  if (fusion_.heading_reset_pending && field_usable &&
+      alignHeadingToField(h_B, params_.fusion.declination_rad, fusion_.filter.q_WB)) {
+    fusion_.heading_reset_pending = false;
+    fusion_.filter.integral_m_B.setZero();
+    diag_.heading_reset = true;
+  }
+}
+
+std::span<const std::string_view> PaperEstimator::diagnosticNames() const { return kNames; }
+
+void PaperEstimator::diagnostics(std::span<double> out) const {
+  const Eigen::Vector3d& b = bias_tracker_.bias();
+  const Eigen::Vector3d V = mag_ekf_.hardIron();
+  const Eigen::Matrix3d W = mag_ekf_.softIron();
+  std::size_t i = 0;
+  for (int r = 0; r < 3; ++r) out[i++] = b[r];
+  for (int r = 0; r < 3; ++r) out[i++] = V[r];
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) out[i++] = W(r, c);
+  }
+  out[i++] = diag_.field_norm_uT;
+  out[i++] = diag_.fusion.xi_a;
+  out[i++] = diag_.fusion.xi_m;
+  out[i++] = flag(gate_.calibrated());
+  out[i++] = flag(bias_tracker_.still());
+  out[i++] = gate_.windowRms_uT();
+  out[i++] = mag_ekf_.observability();
+  out[i++] = flag(diag_.ekf_update_rejected);
+  out[i++] = flag(diag_.heading_reset);
+  out[i++] = flag(diag_.fusion.acc_rejected);
+  out[i++] = flag(diag_.mag_rejected || diag_.fusion.mag_rejected);
+}
+
+PaperEstimatorState PaperEstimator::state() const {
+  return {bias_tracker_.state(), mag_ekf_.state(), gate_.state(), fusion_};
+}
+
+void PaperEstimator::setState(const PaperEstimatorState& state) {
+  bias_tracker_.setState(state.bias_tracker);
+  mag_ekf_.setState(state.mag_ekf);
+  gate_.setState(state.gate);
+  fusion_ = state.fusion;
+}
+
+}  // namespace imubench

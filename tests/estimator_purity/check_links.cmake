@@ -1,0 +1,16 @@
+cmake_minimum_required(VERSION 3.22)
+# Fails unless imubench_estimator (and imubench_core below it) link nothing but Eigen.
+# Called by ctest with -DESTIMATOR_LIBS=a|b|... -DCORE_LIBS=... (generator-expanded link lists).
+set(allowed imubench_core imubench::core Eigen3::Eigen)
+foreach(var ESTIMATOR_LIBS CORE_LIBS)
+  string(REPLACE "|" ";" libs "${${var}}")
+  foreach(lib IN LISTS libs)
+    if(lib STREQUAL "")
+      continue()
+    endif()
+    if(NOT lib IN_LIST allowed)
+      message(FATAL_ERROR "${var}: '${lib}' is linked; the estimator library may link only Eigen")
+    endif()
+  endforeach()
+  message(STATUS "${var}: ${libs}")
+endforeach()

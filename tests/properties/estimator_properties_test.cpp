@@ -1,0 +1,202 @@
+// One contract, every registered estimator (style.md rule 11): unit quaternion, convergence from
+// a wrong start at rest, zero gains = strapdown, setState(state()) idempotence, no NaN on
+// degenerate input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "imubench/estimator/quaternion.hpp"
+#include "imubench/estimator/registry.hpp"
+
+namespace imubench {
+namespace {
+
+constexpr double kDt = 0.01;
+constexpr double kG = 9.81;
+
+Eigen::Vector3d earthField_uT() {
+  const double I = 59 * kDegToRad;
+  return 54.5 * Eigen::Vector3d(0, std::cos(I), -std::sin(I));
+}
+
+EstimatorSpec specFor(EstimatorType type, InitialAttitude init) {
+  EstimatorSpec spec;
+  spec.name = estimatorTypeName(type);
+  spec.type = type;
+  spec.paper.initial_attitude = init;
+  spec.mahony.initial_attitude = init;
+  spec.madgwick.initial_attitude = init;
+  return spec;
+}
+
+void zeroGains(EstimatorSpec& spec) {
+  spec.paper.fusion.kp_a = spec.paper.fusion.ki_a = 0.0;
+  spec.paper.fusion.kp_m = spec.paper.fusion.ki_m = 0.0;
+  spec.paper.on_gate_open = PaperEstimatorParams::GateOpenHeading::kNone;
+  spec.paper.bias_tracker.still_threshold = 1e-300;  // never still: the bias stays 0
+  spec.mahony.kp = spec.mahony.ki = 0.0;
+  spec.madgwick.beta = 0.0;
+}
+
+/// Error quaternion q_e = q^ ⊗ q⁻¹ split as in evaluation.md (rad).
+double headingError(const Eigen::Quaterniond& est, const Eigen::Quaterniond& truth) {
+  const Eigen::Quaterniond e = est * truth.conjugate();
+  return 2.0 * std::atan(std::abs(e.z() / e.w()));
+}
+double inclinationError(const Eigen::Quaterniond& est, const Eigen::Quaterniond& truth) {
+  const Eigen::Quaterniond e = est * truth.conjugate();
+  return 2.0 * std::acos(std::min(1.0, std::sqrt(e.w() * e.w() + e.z() * e.z())));
+}
+
+std::vector<ImuSample> randomStream(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<ImuSample> out(n);
+  for (int k = 0; k < n; ++k) {
+    out[k].t_s = k * kDt;
+    out[k].gyr_B = 3.0 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+    out[k].acc_B = Eigen::Vector3d(0, 0, kG) + 4.0 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+    out[k].mag_B = earthField_uT() + 30.0 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+  }
+  return out;
+}
+
+double diagnostic(const Estimator& e, std::string_view name) {
+  const auto names = e.diagnosticNames();
+  std::vector<double> values(names.size());
+  e.diagnostics(values);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == name) return values[i];
+  }
+  ADD_FAILURE() << "no diagnostic " << name;
+  return std::nan("");
+}
+
+template <class T>
+bool roundTripState(Estimator& a, Estimator& fresh) {
+  auto* ta = dynamic_cast<T*>(&a);
+  auto* tb = dynamic_cast<T*>(&fresh);
+  if (ta == nullptr || tb == nullptr) return false;
+  const auto state = ta->state();
+  ta->setState(state);
+  tb->setState(state);
+  return true;
+}
+
+class EstimatorContract : public ::testing::TestWithParam<EstimatorType> {};
+
+TEST_P(EstimatorContract, QuaternionStaysUnitOverALongRandomStream) {
+  auto est = makeEstimator(specFor(GetParam(), InitialAttitude::kFirstSample));
+  std::vector<double> diag(est->diagnosticNames().size());
+  for (const ImuSample& s : randomStream(20000, 1)) {
+    est->step(s, kDt);
+    ASSERT_NEAR(est->q_WB().norm(), 1.0, 1e-12) << "t = " << s.t_s;
+    est->diagnostics(diag);
+    for (double v : diag) ASSERT_TRUE(std::isfinite(v)) << "t = " << s.t_s;
+  }
+}
+
+TEST_P(EstimatorContract, ConvergesFromAWrongStartAtRest) {
+  const Eigen::Quaterniond truth =
+      Eigen::Quaterniond(Eigen::AngleAxisd(60 * kDegToRad, Eigen::Vector3d::UnitZ())) *
+      Eigen::Quaterniond(Eigen::AngleAxisd(30 * kDegToRad, Eigen::Vector3d(1, 1, 0).normalized()));
+  auto est = makeEstimator(specFor(GetParam(), InitialAttitude::kIdentity));
+  ImuSample s;
+  s.acc_B = truth.conjugate() * Eigen::Vector3d(0, 0, kG);
+  s.mag_B = truth.conjugate() * earthField_uT();
+  ASSERT_GT(headingError(Eigen::Quaterniond::Identity(), truth), 50 * kDegToRad);
+  for (int k = 0; k < 20000; ++k) est->step(s, kDt);  // 200 s: the K_i loops settle too
+  // from 30° / 60° off; Mahony's K_i loop has a ~K_p/K_i = 100 s tail
+  EXPECT_LT(inclinationError(est->q_WB(), truth), 0.5 * kDegToRad);
+  if (usesMagnetometer(GetParam())) {
+    EXPECT_LT(headingError(est->q_WB(), truth), 1.0 * kDegToRad);
+  } else {
+    // yaw is unobservable without a field: the start's heading error must survive
+    EXPECT_GT(headingError(est->q_WB(), truth), 30 * kDegToRad);
+  }
+}
+
+TEST_P(EstimatorContract, ZeroGainsEqualStrapdownIntegration) {
+  EstimatorSpec spec = specFor(GetParam(), InitialAttitude::kIdentity);
+  zeroGains(spec);
+  auto est = makeEstimator(spec);
+  Eigen::Quaterniond strapdown = Eigen::Quaterniond::Identity();
+  for (const ImuSample& s : randomStream(3000, 2)) {
+    est->step(s, kDt);
+    strapdown = integrateBodyRate(strapdown, s.gyr_B, kDt);
+    ASSERT_LT(est->q_WB().angularDistance(strapdown), 1e-12) << "t = " << s.t_s;
+  }
+}
+
+TEST_P(EstimatorContract, SetStateOfItsOwnStateChangesNothing) {
+  const EstimatorSpec spec = specFor(GetParam(), InitialAttitude::kFirstSample);
+  auto a = makeEstimator(spec), reference = makeEstimator(spec), fresh = makeEstimator(spec);
+  const std::vector<ImuSample> stream = randomStream(1000, 3);
+  for (int k = 0; k < 500; ++k) {
+    a->step(stream[k], kDt);
+    reference->step(stream[k], kDt);
+  }
+  ASSERT_TRUE(roundTripState<PaperEstimator>(*a, *fresh) || roundTripState<MahonyEstimator>(*a, *fresh) ||
+              roundTripState<MadgwickEstimator>(*a, *fresh))
+      << "the estimator exposes no state()/setState()";
+  std::vector<double> da(a->diagnosticNames().size()), dr(da.size()), df(da.size());
+  for (int k = 500; k < 1000; ++k) {
+    a->step(stream[k], kDt);
+    reference->step(stream[k], kDt);
+    fresh->step(stream[k], kDt);
+    ASSERT_EQ(a->q_WB().coeffs(), reference->q_WB().coeffs()) << "k = " << k;
+    ASSERT_EQ(fresh->q_WB().coeffs(), reference->q_WB().coeffs()) << "k = " << k;
+    a->diagnostics(da);
+    reference->diagnostics(dr);
+    fresh->diagnostics(df);
+    ASSERT_EQ(da, dr) << "k = " << k;
+    ASSERT_EQ(df, dr) << "k = " << k;
+  }
+}
+
+TEST_P(EstimatorContract, DegenerateInputGivesFlagsNotNaN) {
+  const EstimatorType type = GetParam();
+  auto est = makeEstimator(specFor(type, InitialAttitude::kFirstSample));
+  ImuSample s;
+  s.gyr_B = Eigen::Vector3d(0.01, -0.02, 0.03);
+  const Eigen::Vector3d f = Eigen::Vector3d(0, 0, kG), m = earthField_uT();
+  struct Case {
+    Eigen::Vector3d acc, mag;
+  };
+  // zero accelerometer, zero magnetometer, both; the first sample is already degenerate
+  for (const Case& c : {Case{Eigen::Vector3d::Zero(), m}, Case{f, Eigen::Vector3d::Zero()},
+                        Case{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}}) {
+    s.acc_B = c.acc;
+    s.mag_B = c.mag;
+    for (int k = 0; k < 300; ++k) {
+      s.t_s += kDt;
+      est->step(s, kDt);
+      ASSERT_TRUE(est->q_WB().coeffs().allFinite());
+      ASSERT_NEAR(est->q_WB().norm(), 1.0, 1e-12);
+      if (k == 0) continue;  // the first sample may only initialise
+      if (c.acc.isZero()) {
+        EXPECT_EQ(diagnostic(*est, "acc_rejected"), 1.0) << "k = " << k;
+      }
+      if (c.mag.isZero() && usesMagnetometer(type)) {
+        EXPECT_EQ(diagnostic(*est, "mag_rejected"), 1.0) << "k = " << k;
+      }
+    }
+  }
+}
+
+std::vector<EstimatorType> allTypes() {
+  std::vector<EstimatorType> out;
+  for (const auto& entry : estimatorTypes()) out.push_back(entry.second);
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllEstimators, EstimatorContract, ::testing::ValuesIn(allTypes()),
+                         [](const ::testing::TestParamInfo<EstimatorType>& param) {
+                           return std::string(estimatorTypeName(param.param));
+                         });
+
+}  // namespace
+}  // namespace imubench

@@ -1,0 +1,235 @@
+// The composed `paper` estimator on a synthetic stream made here: rest 5 s, a smooth random shake
+// 5 s, rest 5 s, then turns about the vertical with pauses; hard and soft iron and a gyro bias.
+#include "imubench/estimator/paper_estimator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "imubench/estimator/quaternion.hpp"
+
+namespace imubench {
+namespace {
+
+constexpr double kDt = 0.01;
+constexpr double kG = 9.81;
+constexpr double kDeclination = -7 * kDegToRad;
+
+/// A Gaussian sampler fixed by this file (std::normal_distribution is implementation-defined).
+class Gauss {
+ public:
+  explicit Gauss(std::uint32_t seed) : rng_(seed) {}
+  double operator()() {
+    const double u1 = (static_cast<double>(rng_()) + 0.5) / 4294967296.0;
+    const double u2 = (static_cast<double>(rng_()) + 0.5) / 4294967296.0;
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
+  }
+  Eigen::Vector3d vec() { return {(*this)(), (*this)(), (*this)()}; }
+
+ private:
+  std::mt19937 rng_;
+};
+
+struct Synthetic {
+  std::vector<ImuSample> imu;
+  std::vector<Eigen::Quaterniond> q_WB;
+  Eigen::Vector3d gyro_bias{0.02, -0.015, 0.01};  // rad/s
+  Eigen::Matrix3d W;
+  Eigen::Vector3d V{25.0, -40.0, 15.0};          // uT
+  Eigen::Vector3d m_W;
+  int shake_begin = 0, shake_end = 0, rotations_begin = 0;
+};
+
+Synthetic makeStream() {
+  Synthetic s;
+  s.W << 1.05, 0.03, -0.02,
+         0.01, 0.95, 0.04,
+         -0.03, 0.02, 1.02;
+  const double I = 59 * kDegToRad;
+  s.m_W = 54.5 * Eigen::Vector3d(std::cos(I) * std::sin(kDeclination),
+                                 std::cos(I) * std::cos(kDeclination), -std::sin(I));
+  Gauss noise(42);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  // shake: three sinusoids per axis, 0.3-1.5 Hz, faded in and out (smooth, starts and ends still)
+  double amp[3][3], freq[3][3], phase[3][3];
+  for (int a = 0; a < 3; ++a) {
+    for (int i = 0; i < 3; ++i) {
+      amp[a][i] = 1.0 + 1.5 * u(rng);
+      freq[a][i] = 0.3 + 1.2 * u(rng);
+      phase[a][i] = 2 * kPi * u(rng);
+    }
+  }
+  const int n_rest = 500, n_shake = 500;
+  s.shake_begin = n_rest;
+  s.shake_end = n_rest + n_shake;
+  s.rotations_begin = s.shake_end + n_rest;
+  const int n_turn = 600, n_pause = 300, cycles = 3;  // 3 turns at 0.5 rev/s, 3 s pause
+  const int n = s.rotations_begin + cycles * (n_turn + n_pause);
+
+  Eigen::Quaterniond q(Eigen::AngleAxisd(30 * kDegToRad, Eigen::Vector3d::UnitZ()));
+  for (int k = 0; k < n; ++k) {
+    Eigen::Vector3d omega_B = Eigen::Vector3d::Zero();
+    if (k >= s.shake_begin && k < s.shake_end) {
+      const double t = (k - s.shake_begin) * kDt, T = n_shake * kDt;
+      const double fade = std::pow(std::sin(kPi * t / T), 2);
+      for (int a = 0; a < 3; ++a) {
+        for (int i = 0; i < 3; ++i) omega_B[a] += fade * amp[a][i] * std::sin(2 * kPi * freq[a][i] * t + phase[a][i]);
+      }
+    } else if (k >= s.rotations_begin) {
+      const int j = (k - s.rotations_begin) % (n_turn + n_pause);
+      if (j < n_turn) {
+        const double rate = -kPi * std::pow(std::sin(kPi * j / n_turn), 2) * 2.0;  // clockwise, mean 0.5 rev/s
+        omega_B = q.conjugate() * Eigen::Vector3d(0, 0, rate);
+      }
+    }
+    if (k > 0) q = integrateBodyRate(q, omega_B, kDt);
+    const Eigen::Vector3d h_B = q.conjugate() * s.m_W;
+    ImuSample sample;
+    sample.t_s = k * kDt;
+    sample.gyr_B = omega_B + s.gyro_bias + 1.2e-3 * noise.vec();
+    sample.acc_B = q.conjugate() * Eigen::Vector3d(0, 0, kG) + 0.01 * noise.vec();
+    sample.mag_B = s.W * h_B + s.V + 0.3 * noise.vec();
+    s.imu.push_back(sample);
+    s.q_WB.push_back(q);
+  }
+  return s;
+}
+
+// The paper's gate rule alone (min_observability = 0) opens during the first rest, where |h^| is
+// steady whatever the calibration; this test asks for some excitation first (calibration_gate.hpp).
+PaperEstimatorParams testParams() {
+  PaperEstimatorParams p;
+  p.fusion.declination_rad = kDeclination;
+  p.gate.min_observability = 1.0;
+  return p;
+}
+
+double headingErrorDeg(const Eigen::Quaterniond& est, const Eigen::Quaterniond& truth) {
+  const Eigen::Quaterniond e = est * truth.conjugate();
+  return kRadToDeg * 2.0 * std::atan(e.z() / e.w());
+}
+
+double diagnostic(const Estimator& e, std::string_view name) {
+  const auto names = e.diagnosticNames();
+  std::vector<double> values(names.size());
+  e.diagnostics(values);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == name) return values[i];
+  }
+  ADD_FAILURE() << "no diagnostic " << name;
+  return std::nan("");
+}
+
+struct RunResult {
+  std::vector<Eigen::Quaterniond> q_WB;
+  std::vector<Eigen::Vector3d> bias;
+  int gate_open = -1;            ///< first sample with mag_calibrated = 1
+  std::vector<int> heading_resets;
+};
+
+RunResult run(const PaperEstimatorParams& params, const std::vector<ImuSample>& imu) {
+  PaperEstimator est(params);
+  RunResult r;
+  for (std::size_t k = 0; k < imu.size(); ++k) {
+    est.step(imu[k], kDt);
+    r.q_WB.push_back(est.q_WB());
+    r.bias.push_back(est.biasTracker().bias());
+    if (r.gate_open < 0 && diagnostic(est, "mag_calibrated") == 1.0) r.gate_open = static_cast<int>(k);
+    if (diagnostic(est, "heading_reset") == 1.0) r.heading_resets.push_back(static_cast<int>(k));
+  }
+  return r;
+}
+
+const Synthetic& stream() {
+  static const Synthetic s = makeStream();
+  return s;
+}
+
+TEST(PaperEstimator, GateOpensAfterTheShakeAndTheHeadingJumpsOnce) {
+  const Synthetic& s = stream();
+  const RunResult r = run(testParams(), s.imu);
+  EXPECT_GT(r.gate_open, s.shake_begin + 100);
+  EXPECT_LE(r.gate_open, s.rotations_begin);
+  ASSERT_EQ(r.heading_resets.size(), 1u);
+  EXPECT_EQ(r.heading_resets[0], r.gate_open);
+  // right after the jump the heading is the calibrated magnetic heading
+  EXPECT_LT(std::abs(headingErrorDeg(r.q_WB[r.gate_open], s.q_WB[r.gate_open])), 15.0);
+}
+
+// Heading error = (how wrong the calibrated field's own heading is) + (how far the fusion is from
+// following it). The first belongs to the EKF's cold start (algorithm.md section 3: a few degrees
+// of field direction, about twice that in heading at 59° dip); the second is the fusion's job.
+TEST(PaperEstimator, HeadingErrorIsSmallAfterCalibration) {
+  const Synthetic& s = stream();
+  PaperEstimator est(testParams());
+  double sum2 = 0.0, worst_tracking = 0.0, worst_field = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k < s.imu.size(); ++k) {
+    est.step(s.imu[k], kDt);
+    if (static_cast<int>(k) < s.rotations_begin) continue;
+    const double e = headingErrorDeg(est.q_WB(), s.q_WB[k]);
+    sum2 += e * e;
+    ++n;
+    const int j = (static_cast<int>(k) - s.rotations_begin) % 900;
+    if (j >= 850) {  // the last 0.5 s of each pause
+      // magnetic heading of ĥ in the true world and in the estimated one (deg)
+      const Eigen::Vector3d h = est.magEkf().correct(s.imu[k].mag_B);
+      const Eigen::Vector3d h_true_W = s.q_WB[k] * h, h_est_W = est.q_WB() * h;
+      const double az_true = kRadToDeg * wrapPi(std::atan2(h_true_W.x(), h_true_W.y()) - kDeclination);
+      const double az_est = kRadToDeg * wrapPi(std::atan2(h_est_W.x(), h_est_W.y()) - kDeclination);
+      worst_field = std::max(worst_field, std::abs(az_true));
+      worst_tracking = std::max(worst_tracking, std::abs(az_est));
+    }
+  }
+  const double rmse = std::sqrt(sum2 / n);
+  std::printf("after calibration: heading rmse %.2f deg; at pause ends: calibrated-field heading "
+              "error up to %.2f deg, fusion off that field up to %.2f deg\n",
+              rmse, worst_field, worst_tracking);
+  EXPECT_LT(rmse, 15.0);
+  EXPECT_LT(worst_tracking, 6.0);
+}
+
+TEST(PaperEstimator, GyroBiasIsLearnedAtRest) {
+  const Synthetic& s = stream();
+  const RunResult r = run(testParams(), s.imu);
+  // β = 0.99 per sample: a 1 s time constant, started after T_still = 1 s of a 5 s rest
+  EXPECT_LT((r.bias[s.shake_begin - 1] - s.gyro_bias).norm(), 0.05 * s.gyro_bias.norm());
+  EXPECT_LT((r.bias[s.rotations_begin - 1] - s.gyro_bias).norm(), 0.05 * s.gyro_bias.norm());
+  EXPECT_GT((r.bias[0] - s.gyro_bias).norm(), 0.9 * s.gyro_bias.norm());  // it did have to learn
+}
+
+TEST(PaperEstimator, BeforeTheGateTheMagnetometerDoesNotEnterTheAttitude) {
+  const Synthetic& s = stream();
+  const RunResult a = run(testParams(), s.imu);
+  ASSERT_GT(a.gate_open, s.shake_begin);
+  std::vector<ImuSample> changed = s.imu;
+  Gauss noise(9);
+  for (int k = 1; k < a.gate_open; ++k) changed[k].mag_B += 20.0 * noise.vec();  // sample 0 sets the yaw
+  const RunResult b = run(testParams(), changed);
+  const int until = std::min(a.gate_open, b.gate_open < 0 ? a.gate_open : b.gate_open);
+  EXPECT_GE(until, a.gate_open - 1);
+  for (int k = 0; k < until; ++k) {
+    ASSERT_EQ(a.q_WB[k].coeffs(), b.q_WB[k].coeffs()) << "k = " << k;
+  }
+}
+
+TEST(PaperEstimator, GateOpeningOptionsNoneAndCatchUpDoNotJump) {
+  const Synthetic& s = stream();
+  for (auto mode : {PaperEstimatorParams::GateOpenHeading::kNone,
+                    PaperEstimatorParams::GateOpenHeading::kCatchUp}) {
+    PaperEstimatorParams p = testParams();
+    p.on_gate_open = mode;
+    const RunResult r = run(p, s.imu);
+    EXPECT_GT(r.gate_open, 0);
+    EXPECT_TRUE(r.heading_resets.empty());
+  }
+}
+
+}  // namespace
+}  // namespace imubench
