@@ -1,1 +1,19 @@
-# (placeholder)
+# imubench::metrics: scoring against truth (evaluation.md). Eigen and the stream types only:
+# no sim, no estimator library, no OpenCV.
+add_library(imubench_metrics
+  src/attitude_error.cpp
+  src/stop_deviation.cpp
+  src/statistics.cpp
+  src/score.cpp)
+add_library(imubench::metrics ALIAS imubench_metrics)
+target_include_directories(imubench_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(imubench_metrics PUBLIC imubench_core)
+
+# imubench::report: PNG figures. The only user of OpenCV, kept out of its public headers.
+add_library(imubench_report
+  src/plot.cpp
+  src/figures.cpp)
+add_library(imubench::report ALIAS imubench_report)
+target_link_libraries(imubench_report
+  PUBLIC imubench_metrics
+  PRIVATE imubench_ext_opencv_core imubench_ext_opencv_imgproc imubench_ext_opencv_imgcodecs)

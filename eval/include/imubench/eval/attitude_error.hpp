@@ -1,0 +1,65 @@
+#pragma once
+// Attitude error against truth, BROAD's definitions (evaluation.md, "Attitude").
+//
+//   error quaternion, world frame:  q_e = q_est_WB (x) q_true_WB^-1 = (w, x, y, z)
+//   total error        2 acos(|w|)
+//   heading error      2 atan(|z / w|)          (rotation about world z)
+//   inclination error  2 acos(sqrt(w^2 + z^2))  (the rest: tilt of the world z axis)
+//   signed heading     ZYX yaw of q_e, wrapped to (-pi, pi]  (for drift plots and stops)
+// q and -q are the same rotation; every figure above is invariant to the sign of either input.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace imubench::eval {
+
+/// The error of one estimate against its truth. All angles in rad.
+struct AttitudeError {
+  double total_rad = 0.0;           ///< 2 acos(|w|), [0, pi]
+  double heading_rad = 0.0;         ///< 2 atan(|z/w|), [0, pi]
+  double inclination_rad = 0.0;     ///< 2 acos(sqrt(w^2 + z^2)), [0, pi]
+  double heading_signed_rad = 0.0;  ///< yaw of q_e, (-pi, pi]: > 0 when the estimate is yawed counter-clockwise
+};
+
+/// Error of q_est_WB against q_true_WB (both body to world; normalised here).
+/// NaN in either input gives NaN in every field.
+AttitudeError attitudeError(const Eigen::Quaterniond& q_est_WB, const Eigen::Quaterniond& q_true_WB);
+
+/// RMS errors over the scored samples (deg) and their peaks.
+struct AttitudeMetrics {
+  double total_rmse_deg = 0.0;
+  double heading_rmse_deg = 0.0;
+  double inclination_rmse_deg = 0.0;
+  double total_max_deg = 0.0;
+  double heading_max_deg = 0.0;
+  double inclination_max_deg = 0.0;
+  std::size_t samples_scored = 0;   ///< samples in the mask whose truth is finite
+  std::size_t samples_skipped_nan = 0;  ///< samples in the mask skipped because the truth has NaN
+};
+
+/// Scores sample i when mask[i] != 0 (an empty mask scores every sample) and the truth has no NaN.
+/// A NaN estimate is not skipped: it makes the RMSE NaN, so a diverged filter cannot hide.
+/// Preconditions: q_est.size() == q_true.size(); mask empty or of the same size (the shortest
+/// length is used if not). With no scored sample every figure is NaN.
+AttitudeMetrics scoreAttitude(std::span<const Eigen::Quaterniond> q_est,
+                              std::span<const Eigen::Quaterniond> q_true,
+                              std::span<const std::uint8_t> mask = {});
+
+/// Mask of the samples at or after warmup_s from the first sample time, AND-ed with movement when
+/// movement is not empty (the BROAD `movement` column). Same length as t_s.
+std::vector<std::uint8_t> scoringMask(std::span<const double> t_s, double warmup_s,
+                                      std::span<const std::uint8_t> movement = {});
+
+/// Signed heading error (rad, (-pi, pi]) per sample; NaN where the truth has NaN.
+std::vector<double> signedHeadingErrors(std::span<const Eigen::Quaterniond> q_est,
+                                        std::span<const Eigen::Quaterniond> q_true);
+
+/// ZYX Euler angles (roll about x, pitch about y, yaw about z; rad) of q_WB, the same convention as
+/// the heading: yaw in (-pi, pi], pitch in [-pi/2, pi/2], roll in (-pi, pi].
+Eigen::Vector3d eulerZyxRad(const Eigen::Quaterniond& q_WB);
+
+}  // namespace imubench::eval

@@ -1,0 +1,28 @@
+#pragma once
+// The report's figures, drawn with plot.hpp. Each returns false and sets *error on failure.
+
+#include <Eigen/Geometry>
+#include <span>
+#include <string>
+
+#include "imubench/eval/plot.hpp"
+#include "imubench/eval/stop_deviation.hpp"
+
+namespace imubench::eval {
+
+/// Like the paper's figs. 11-12: heading deviation at each stop (deg) against the stop's mid time
+/// (min), one series per estimator. names[i] labels deviations[i]; the sizes must match.
+bool plotHeadingDeviation(const std::string& path, std::span<const std::string> names,
+                          std::span<const StopDeviation> deviations, std::string* error = nullptr);
+
+/// Like the paper's fig. 9: ZYX roll, pitch and yaw (deg) of the estimate and the truth against
+/// time (s), three panels. Yaw lines break where they wrap at +-180 deg.
+bool plotEuler(const std::string& path, std::span<const double> t_s, std::span<const Eigen::Quaterniond> q_true,
+               std::span<const Eigen::Quaterniond> q_est, const std::string& estimator_name,
+               std::string* error = nullptr);
+
+/// One panel of arbitrary series (e.g. |h^| of the EKF, or xi_a and xi_m, over time).
+bool plotSeries(const std::string& path, const std::string& title, const std::string& x_label,
+                const std::string& y_label, std::span<const Series> series, std::string* error = nullptr);
+
+}  // namespace imubench::eval

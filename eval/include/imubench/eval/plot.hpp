@@ -1,0 +1,66 @@
+#pragma once
+// A small line-plot unit for the PNG report: panels stacked vertically over a shared x axis,
+// each with ticks, numbers, axis labels, grid and a legend to its right. OpenCV draws it
+// (Hershey fonts, anti-aliased lines) but stays out of this header. Text must be ASCII
+// ("deg", "uT"). Long series are reduced to min/max per pixel column so spikes stay visible;
+// a non-finite sample breaks the line.
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace imubench::eval {
+
+struct Rgb {
+  std::uint8_t r = 0, g = 0, b = 0;
+  bool operator==(const Rgb&) const = default;
+};
+
+/// Colour of the i-th series of a panel: ten distinct colours, cycled.
+Rgb seriesColor(std::size_t index);
+
+enum class SeriesStyle { kLine, kMarkers, kLineAndMarkers };
+
+struct Series {
+  std::string name;           ///< legend entry; empty: not listed
+  std::vector<double> x, y;   ///< equal length (the shorter one rules); non-finite values break the line
+  SeriesStyle style = SeriesStyle::kLine;
+  std::optional<Rgb> color;   ///< default: seriesColor(index of the series in its panel)
+  int line_width_px = 2;      ///< line thickness (px); markers are 8 px wide
+};
+
+struct Panel {
+  std::string title;          ///< drawn above the plot area; may be empty
+  std::string y_label;        ///< quantity and unit, e.g. "yaw (deg)"
+  std::vector<Series> series;
+  std::optional<double> y_min, y_max;  ///< fixed y range; default: the data range plus 5 %
+  double min_y_span = 0.0;    ///< the automatic y range spans at least this (y units), so noise is not blown up
+};
+
+struct Figure {
+  std::string title;
+  std::string x_label;        ///< shared x axis, quantity and unit, e.g. "time (s)"
+  std::vector<Panel> panels;  ///< stacked top to bottom
+  std::optional<double> x_min, x_max;  ///< fixed x range; default: the data range
+  int width_px = 1200;        ///< image width (px)
+  int panel_height_px = 340;  ///< height of each panel including its tick labels (px)
+};
+
+/// Draws the figure and writes it as PNG. The file is written beside path and renamed into place,
+/// so a failure leaves no partial file. Returns false and, if error is given, why; never throws.
+bool writePlotPng(const Figure& figure, const std::string& path, std::string* error = nullptr);
+
+/// One unbroken piece of a series, ready to draw.
+struct PolylineRun {
+  std::vector<double> x, y;
+};
+
+/// Splits (x, y) at non-finite samples; within each piece, consecutive samples that fall in the same
+/// of `columns` equal columns of [x_min, x_max] are reduced to the first, the minimum, the maximum
+/// and the last of them, in sample order. A piece with few samples per column is kept whole.
+std::vector<PolylineRun> decimateMinMax(std::span<const double> x, std::span<const double> y, double x_min,
+                                        double x_max, int columns);
+
+}  // namespace imubench::eval

@@ -1,0 +1,96 @@
+#include "imubench/eval/attitude_error.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "imubench/core/params.hpp"
+#include "imubench/estimator/quaternion.hpp"
+
+namespace imubench::eval {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+bool hasNaN(const Eigen::Quaterniond& q) { return q.coeffs().array().isNaN().any(); }
+
+}  // namespace
+
+AttitudeError attitudeError(const Eigen::Quaterniond& q_est_WB, const Eigen::Quaterniond& q_true_WB) {
+  if (hasNaN(q_est_WB) || hasNaN(q_true_WB)) return {kNaN, kNaN, kNaN, kNaN};
+  const Eigen::Quaterniond q_e = q_est_WB.normalized() * q_true_WB.normalized().conjugate();
+  const double w = std::abs(q_e.w()), z = std::abs(q_e.z());
+  AttitudeError e;
+  e.total_rad = 2.0 * std::acos(std::min(1.0, w));
+  // atan2 keeps w = 0 (a half turn) finite; |z/w| is the tangent of half the heading angle
+  e.heading_rad = 2.0 * std::atan2(z, w);
+  e.inclination_rad = 2.0 * std::acos(std::min(1.0, std::sqrt(w * w + z * z)));
+  e.heading_signed_rad = headingRad(q_e);
+  return e;
+}
+
+AttitudeMetrics scoreAttitude(std::span<const Eigen::Quaterniond> q_est,
+                              std::span<const Eigen::Quaterniond> q_true,
+                              std::span<const std::uint8_t> mask) {
+  std::size_t n = std::min(q_est.size(), q_true.size());
+  if (!mask.empty()) n = std::min(n, mask.size());
+  // std::max would drop a NaN estimate; this keeps it visible
+  auto peak = [](double& acc, double v) { acc = (std::isnan(v) || std::isnan(acc)) ? kNaN : std::max(acc, v); };
+  AttitudeMetrics m;
+  double sum_total = 0.0, sum_heading = 0.0, sum_inclination = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!mask.empty() && mask[i] == 0) continue;
+    if (hasNaN(q_true[i])) {
+      ++m.samples_skipped_nan;
+      continue;
+    }
+    const AttitudeError e = attitudeError(q_est[i], q_true[i]);
+    sum_total += e.total_rad * e.total_rad;
+    sum_heading += e.heading_rad * e.heading_rad;
+    sum_inclination += e.inclination_rad * e.inclination_rad;
+    peak(m.total_max_deg, e.total_rad * kRadToDeg);
+    peak(m.heading_max_deg, e.heading_rad * kRadToDeg);
+    peak(m.inclination_max_deg, e.inclination_rad * kRadToDeg);
+    ++m.samples_scored;
+  }
+  if (m.samples_scored == 0) {
+    m.total_rmse_deg = m.heading_rmse_deg = m.inclination_rmse_deg = kNaN;
+    m.total_max_deg = m.heading_max_deg = m.inclination_max_deg = kNaN;
+    return m;
+  }
+  const double count = static_cast<double>(m.samples_scored);
+  m.total_rmse_deg = std::sqrt(sum_total / count) * kRadToDeg;
+  m.heading_rmse_deg = std::sqrt(sum_heading / count) * kRadToDeg;
+  m.inclination_rmse_deg = std::sqrt(sum_inclination / count) * kRadToDeg;
+  return m;
+}
+
+std::vector<std::uint8_t> scoringMask(std::span<const double> t_s, double warmup_s,
+                                      std::span<const std::uint8_t> movement) {
+  std::vector<std::uint8_t> mask(t_s.size(), 0);
+  if (t_s.empty()) return mask;
+  const double t_first = t_s.front();
+  for (std::size_t i = 0; i < t_s.size(); ++i) {
+    const bool moving = movement.empty() || (i < movement.size() && movement[i] != 0);
+    mask[i] = (t_s[i] - t_first >= warmup_s && moving) ? 1 : 0;
+  }
+  return mask;
+}
+
+std::vector<double> signedHeadingErrors(std::span<const Eigen::Quaterniond> q_est,
+                                        std::span<const Eigen::Quaterniond> q_true) {
+  const std::size_t n = std::min(q_est.size(), q_true.size());
+  std::vector<double> out(n);
+  for (std::size_t i = 0; i < n; ++i) out[i] = attitudeError(q_est[i], q_true[i]).heading_signed_rad;
+  return out;
+}
+
+Eigen::Vector3d eulerZyxRad(const Eigen::Quaterniond& q_WB) {
+  const Eigen::Quaterniond q = q_WB.normalized();
+  const double w = q.w(), x = q.x(), y = q.y(), z = q.z();
+  const double roll = std::atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y));
+  const double pitch = std::asin(std::clamp(2.0 * (w * y - z * x), -1.0, 1.0));
+  return {wrapPi(roll), pitch, headingRad(q)};
+}
+
+}  // namespace imubench::eval

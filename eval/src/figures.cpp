@@ -1,0 +1,128 @@
+#include "imubench/eval/figures.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "imubench/core/params.hpp"
+#include "imubench/eval/attitude_error.hpp"
+
+namespace imubench::eval {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr Rgb kTruthColor{20, 20, 20};
+
+/// A NaN between neighbours more than half a turn apart, so a wrapped angle is not joined across.
+std::vector<double> breakAtWraps(const std::vector<double>& angle_deg, std::vector<double>& x) {
+  std::vector<double> y;
+  std::vector<double> xs;
+  y.reserve(angle_deg.size());
+  xs.reserve(x.size());
+  for (std::size_t i = 0; i < angle_deg.size(); ++i) {
+    if (i > 0 && std::abs(angle_deg[i] - angle_deg[i - 1]) > 180.0) {
+      y.push_back(kNaN);
+      xs.push_back(0.5 * (x[i] + x[i - 1]));
+    }
+    y.push_back(angle_deg[i]);
+    xs.push_back(x[i]);
+  }
+  x = std::move(xs);
+  return y;
+}
+
+std::string formatted(const char* fmt, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+
+}  // namespace
+
+bool plotHeadingDeviation(const std::string& path, std::span<const std::string> names,
+                          std::span<const StopDeviation> deviations, std::string* error) {
+  if (names.size() != deviations.size()) {
+    if (error) *error = "plot '" + path + "': " + std::to_string(names.size()) + " names for " +
+                        std::to_string(deviations.size()) + " estimators";
+    return false;
+  }
+  Panel panel;
+  panel.y_label = "heading deviation (deg)";
+  for (std::size_t i = 0; i < deviations.size(); ++i) {
+    const StopDeviation& d = deviations[i];
+    Series s;
+    s.style = SeriesStyle::kLineAndMarkers;
+    s.name = d.valid ? names[i] + "  final " + formatted("%+.2f", d.final_deviation_deg) + " deg, " +
+                           formatted("%+.3f", d.drift_rate_deg_per_min) + " deg/min"
+                     : names[i] + "  (no valid stops)";
+    for (const Stop& stop : d.stops) {
+      s.x.push_back(stop.midTimeS() / 60.0);
+      s.y.push_back(stop.deviation_deg);
+    }
+    panel.series.push_back(std::move(s));
+  }
+  Figure f;
+  f.title = "Heading deviation at stops (relative to the reference stop)";
+  f.x_label = "time (min)";
+  f.panels.push_back(std::move(panel));
+  f.panel_height_px = 520;
+  return writePlotPng(f, path, error);
+}
+
+bool plotEuler(const std::string& path, std::span<const double> t_s, std::span<const Eigen::Quaterniond> q_true,
+               std::span<const Eigen::Quaterniond> q_est, const std::string& estimator_name, std::string* error) {
+  const std::size_t n = std::min({t_s.size(), q_true.size(), q_est.size()});
+  std::array<std::vector<double>, 3> truth_deg, est_deg;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d et = eulerZyxRad(q_true[i]) * kRadToDeg, ee = eulerZyxRad(q_est[i]) * kRadToDeg;
+    for (int k = 0; k < 3; ++k) {
+      truth_deg[static_cast<std::size_t>(k)].push_back(et[k]);
+      est_deg[static_cast<std::size_t>(k)].push_back(ee[k]);
+    }
+  }
+  static constexpr std::array<const char*, 3> kAxis{"roll", "pitch", "yaw"};
+  Figure f;
+  f.title = "Euler angles (ZYX) of " + estimator_name + " vs truth";
+  f.x_label = "time (s)";
+  f.panel_height_px = 300;
+  for (std::size_t k = 0; k < 3; ++k) {
+    Panel p;
+    p.y_label = std::string(kAxis[k]) + " (deg)";
+    p.min_y_span = 2.0;  // a flat-lying module: keep sub-millidegree noise from filling the panel
+    if (k == 2) {
+      p.y_min = -185.0;
+      p.y_max = 185.0;
+    }
+    // the truth goes on top as a thin dark line, so an estimate right on it still shows both
+    Series est, truth;
+    est.name = estimator_name;
+    est.color = seriesColor(0);
+    est.line_width_px = 3;
+    truth.name = "truth";
+    truth.color = kTruthColor;
+    truth.line_width_px = 1;
+    truth.x.assign(t_s.begin(), t_s.begin() + static_cast<std::ptrdiff_t>(n));
+    est.x = truth.x;
+    truth.y = breakAtWraps(truth_deg[k], truth.x);
+    est.y = breakAtWraps(est_deg[k], est.x);
+    p.series.push_back(std::move(est));
+    p.series.push_back(std::move(truth));
+    f.panels.push_back(std::move(p));
+  }
+  return writePlotPng(f, path, error);
+}
+
+bool plotSeries(const std::string& path, const std::string& title, const std::string& x_label,
+                const std::string& y_label, std::span<const Series> series, std::string* error) {
+  Figure f;
+  f.title = title;
+  f.x_label = x_label;
+  Panel p;
+  p.y_label = y_label;
+  p.series.assign(series.begin(), series.end());
+  f.panels.push_back(std::move(p));
+  f.panel_height_px = 480;
+  return writePlotPng(f, path, error);
+}
+
+}  // namespace imubench::eval

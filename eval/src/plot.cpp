@@ -1,0 +1,375 @@
+#include "imubench/eval/plot.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace imubench::eval {
+namespace {
+
+constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+constexpr double kTickScale = 0.45, kLabelScale = 0.55, kTitleScale = 0.75;
+constexpr int kTitleHeight = 44, kXLabelHeight = 40, kMinLeftMargin = 96, kYLabelBand = 34;
+constexpr int kPanelTitleHeight = 28, kPanelTopPad = 12, kPanelBottomPad = 30;
+constexpr int kLegendGap = 16, kLegendSwatch = 26, kLegendRow = 22;
+constexpr int kShift = 3;  // sub-pixel bits for anti-aliased lines
+const cv::Scalar kWhite(255, 255, 255), kBlack(0, 0, 0), kGrid(226, 226, 226), kText(30, 30, 30);
+
+cv::Scalar bgr(const Rgb& c) { return cv::Scalar(c.b, c.g, c.r); }
+
+struct Interval {
+  double lo = 0.0, hi = 1.0;
+};
+
+/// Grows r to the finite values of v; `any` tells whether r holds data yet.
+void extend(Interval& r, bool& any, std::span<const double> v) {
+  for (double x : v) {
+    if (!std::isfinite(x)) continue;
+    if (!any) r = {x, x};
+    r.lo = std::min(r.lo, x);
+    r.hi = std::max(r.hi, x);
+    any = true;
+  }
+}
+
+/// A non-empty interval at least min_span wide: a flat range is widened, so a constant series
+/// sits mid-panel, and a span at rounding level counts as flat.
+Interval widened(Interval r, double pad_fraction, double min_span = 0.0) {
+  const double magnitude = std::max({1.0, std::abs(r.lo), std::abs(r.hi)});
+  if (!(r.hi - r.lo > 1e-9 * magnitude)) {
+    const double mid = 0.5 * (r.lo + r.hi);
+    const double half = mid == 0.0 ? 1.0 : 0.1 * std::abs(mid);
+    r = {mid - half, mid + half};
+  }
+  const double pad = pad_fraction * (r.hi - r.lo);
+  r = {r.lo - pad, r.hi + pad};
+  if (r.hi - r.lo < min_span) {
+    const double mid = 0.5 * (r.lo + r.hi);
+    r = {mid - 0.5 * min_span, mid + 0.5 * min_span};
+  }
+  return r;
+}
+
+/// Tick step 1, 2 or 5 times a power of ten, giving about `target` ticks over the span.
+double niceStep(double span, int target) {
+  const double raw = span / target;
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  const double f = raw / mag;
+  return (f < 1.5 ? 1.0 : f < 3.5 ? 2.0 : f < 7.5 ? 5.0 : 10.0) * mag;
+}
+
+std::vector<double> ticks(const Interval& r, double step) {
+  std::vector<double> out;
+  const double first = std::ceil(r.lo / step - 1e-9);
+  for (double k = first; k * step <= r.hi + 1e-9 * step && k < first + 100.0; k += 1.0) out.push_back(k * step);
+  return out;
+}
+
+std::string tickLabel(double v, double step) {
+  const int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
+  if (std::abs(v) < 0.5 * step * 1e-6) v = 0.0;  // no "-0"
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+cv::Size textSize(const std::string& s, double scale, int thickness = 1) {
+  int baseline = 0;
+  return cv::getTextSize(s, kFont, scale, thickness, &baseline);
+}
+
+void text(cv::Mat& img, const std::string& s, cv::Point bottom_left, double scale, int thickness = 1,
+          const cv::Scalar& color = kText) {
+  cv::putText(img, s, bottom_left, kFont, scale, color, thickness, cv::LINE_AA);
+}
+
+/// Text rotated 90 deg counter-clockwise (reads bottom to top), centred on `center`.
+void verticalText(cv::Mat& img, const std::string& s, cv::Point center, double scale) {
+  int baseline = 0;
+  const cv::Size sz = cv::getTextSize(s, kFont, scale, 1, &baseline);
+  cv::Mat mask(sz.height + baseline + 4, sz.width + 4, CV_8UC1, cv::Scalar(0));
+  cv::putText(mask, s, cv::Point(2, sz.height + 2), kFont, scale, cv::Scalar(255), 1, cv::LINE_AA);
+  cv::rotate(mask, mask, cv::ROTATE_90_COUNTERCLOCKWISE);
+  const cv::Rect dst(center.x - mask.cols / 2, center.y - mask.rows / 2, mask.cols, mask.rows);
+  const cv::Rect clipped = dst & cv::Rect(0, 0, img.cols, img.rows);
+  for (int r = clipped.y; r < clipped.y + clipped.height; ++r)
+    for (int c = clipped.x; c < clipped.x + clipped.width; ++c) {
+      const double a = mask.at<std::uint8_t>(r - dst.y, c - dst.x) / 255.0;
+      cv::Vec3b& px = img.at<cv::Vec3b>(r, c);
+      for (int k = 0; k < 3; ++k)
+        px[k] = cv::saturate_cast<std::uint8_t>((1.0 - a) * px[k] + a * kText[k]);
+    }
+}
+
+/// Pixel position within the plot area, clamped far outside so int conversion cannot overflow.
+struct Mapping {
+  Interval x, y;
+  cv::Rect area;
+  cv::Point2d toPixel(double vx, double vy) const {
+    const double px = (vx - x.lo) / (x.hi - x.lo) * (area.width - 1);
+    const double py = (area.height - 1) - (vy - y.lo) / (y.hi - y.lo) * (area.height - 1);
+    return {std::clamp(px, -1e5, 1e5), std::clamp(py, -1e5, 1e5)};
+  }
+  cv::Point fixed(double vx, double vy) const {
+    const cv::Point2d p = toPixel(vx, vy) * static_cast<double>(1 << kShift);
+    return {cvRound(p.x), cvRound(p.y)};
+  }
+};
+
+void drawSeries(cv::Mat& area_img, const Mapping& map, const Series& s, const cv::Scalar& color) {
+  const std::size_t n = std::min(s.x.size(), s.y.size());
+  const std::span<const double> x(s.x.data(), n), y(s.y.data(), n);
+  if (s.style != SeriesStyle::kMarkers) {
+    for (const PolylineRun& run : decimateMinMax(x, y, map.x.lo, map.x.hi, map.area.width)) {
+      std::vector<cv::Point> pts;
+      pts.reserve(run.x.size());
+      for (std::size_t i = 0; i < run.x.size(); ++i) pts.push_back(map.fixed(run.x[i], run.y[i]));
+      if (pts.size() == 1) pts.push_back(pts.front());
+      cv::polylines(area_img, pts, false, color, std::max(1, s.line_width_px), cv::LINE_AA, kShift);
+    }
+  }
+  if (s.style != SeriesStyle::kLine) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (std::isfinite(x[i]) && std::isfinite(y[i]))
+        cv::circle(area_img, map.fixed(x[i], y[i]), 4 << kShift, color, cv::FILLED, cv::LINE_AA, kShift);
+  }
+}
+
+cv::Scalar colorOf(const Series& s, std::size_t index) { return bgr(s.color ? *s.color : seriesColor(index)); }
+
+int legendWidth(const Figure& f) {
+  int w = 0;
+  for (const Panel& p : f.panels)
+    for (const Series& s : p.series)
+      if (!s.name.empty()) w = std::max(w, kLegendSwatch + 8 + textSize(s.name, kTickScale).width);
+  return w;
+}
+
+void drawLegend(cv::Mat& img, const Panel& p, cv::Point top_left) {
+  int row = 0;
+  for (std::size_t i = 0; i < p.series.size(); ++i) {
+    const Series& s = p.series[i];
+    if (s.name.empty()) continue;
+    const cv::Scalar color = colorOf(s, i);
+    const int y = top_left.y + row * kLegendRow + kLegendRow / 2;
+    // a solid, non-blended swatch: the exact series colour (tests look for it)
+    if (s.style != SeriesStyle::kMarkers)
+      cv::rectangle(img, cv::Rect(top_left.x, y - 2, kLegendSwatch, 5), color, cv::FILLED, cv::LINE_8);
+    if (s.style != SeriesStyle::kLine)
+      cv::circle(img, cv::Point(top_left.x + kLegendSwatch / 2, y), 5, color, cv::FILLED, cv::LINE_8);
+    text(img, s.name, cv::Point(top_left.x + kLegendSwatch + 8, y + 5), kTickScale);
+    ++row;
+  }
+}
+
+/// The y range of a panel and its tick step.
+struct YAxis {
+  Interval range;
+  double step = 1.0;
+};
+
+YAxis yAxis(const Panel& p) {
+  Interval yr;
+  bool any = false;
+  for (const Series& s : p.series) extend(yr, any, s.y);
+  yr = widened(any ? yr : Interval{0.0, 1.0}, 0.05, p.min_y_span);
+  if (p.y_min) yr.lo = *p.y_min;
+  if (p.y_max) yr.hi = *p.y_max;
+  if (!(yr.hi > yr.lo)) yr = widened({yr.lo, yr.lo}, 0.0);
+  return {yr, niceStep(yr.hi - yr.lo, 6)};
+}
+
+/// Left margin: the widest y tick label plus room for the vertical axis label.
+int leftMargin(const std::vector<YAxis>& axes) {
+  int widest = 0;
+  for (const YAxis& a : axes)
+    for (double v : ticks(a.range, a.step)) widest = std::max(widest, textSize(tickLabel(v, a.step), kTickScale).width);
+  return std::max(kMinLeftMargin, widest + 9 + kYLabelBand);
+}
+
+void drawPanel(cv::Mat& img, const Figure& f, const Panel& p, const Interval& xr, const YAxis& y_axis, int top,
+               int left_margin, int right_margin, bool last) {
+  const int area_top = top + (p.title.empty() ? kPanelTopPad : kPanelTitleHeight);
+  const int area_bottom = top + f.panel_height_px - kPanelBottomPad;
+  const cv::Rect area(left_margin, area_top, img.cols - left_margin - right_margin, area_bottom - area_top);
+  const Interval& yr = y_axis.range;
+  const Mapping map{xr, yr, area};
+
+  // grid, ticks and numbers
+  const double x_step = niceStep(xr.hi - xr.lo, 10), y_step = y_axis.step;
+  for (double v : ticks(xr, x_step)) {
+    const int px = area.x + cvRound(map.toPixel(v, 0.0).x);
+    cv::line(img, {px, area.y}, {px, area.y + area.height - 1}, kGrid, 1, cv::LINE_8);
+    cv::line(img, {px, area.y + area.height}, {px, area.y + area.height + 5}, kBlack, 1, cv::LINE_8);
+    const std::string label = tickLabel(v, x_step);
+    const cv::Size sz = textSize(label, kTickScale);
+    text(img, label, {px - sz.width / 2, area.y + area.height + 9 + sz.height}, kTickScale);
+  }
+  for (double v : ticks(yr, y_step)) {
+    const int py = area.y + cvRound(map.toPixel(0.0, v).y);
+    cv::line(img, {area.x, py}, {area.x + area.width - 1, py}, kGrid, 1, cv::LINE_8);
+    cv::line(img, {area.x - 5, py}, {area.x - 1, py}, kBlack, 1, cv::LINE_8);
+    const std::string label = tickLabel(v, y_step);
+    const cv::Size sz = textSize(label, kTickScale);
+    text(img, label, {area.x - 9 - sz.width, py + sz.height / 2}, kTickScale);
+  }
+
+  cv::Mat area_img = img(area);
+  for (std::size_t i = 0; i < p.series.size(); ++i) drawSeries(area_img, map, p.series[i], colorOf(p.series[i], i));
+  cv::rectangle(img, area, kBlack, 1, cv::LINE_8);
+
+  if (!p.title.empty()) {
+    const cv::Size sz = textSize(p.title, kLabelScale);
+    text(img, p.title, {area.x + (area.width - sz.width) / 2, area.y - 8}, kLabelScale);
+  }
+  if (!p.y_label.empty()) verticalText(img, p.y_label, {kYLabelBand / 2, area.y + area.height / 2}, kLabelScale);
+  drawLegend(img, p, {area.x + area.width + kLegendGap, area.y});
+  if (last && !f.x_label.empty()) {
+    const cv::Size sz = textSize(f.x_label, kLabelScale);
+    text(img, f.x_label, {area.x + (area.width - sz.width) / 2, area_bottom + kPanelBottomPad + 24}, kLabelScale);
+  }
+}
+
+cv::Mat render(const Figure& f) {
+  const int panels = static_cast<int>(f.panels.size());
+  cv::Mat img(kTitleHeight + panels * f.panel_height_px + kXLabelHeight, f.width_px, CV_8UC3, kWhite);
+
+  Interval xr;
+  bool any = false, markers = false;
+  for (const Panel& p : f.panels)
+    for (const Series& s : p.series) {
+      extend(xr, any, s.x);
+      markers = markers || s.style != SeriesStyle::kLine;
+    }
+  // markers at the ends would be cut in half by a tight range
+  xr = widened(any ? xr : Interval{0.0, 1.0}, markers ? 0.02 : 0.0);
+  if (f.x_min) xr.lo = *f.x_min;
+  if (f.x_max) xr.hi = *f.x_max;
+  if (!(xr.hi > xr.lo)) xr = widened({xr.lo, xr.lo}, 0.0);
+
+  std::vector<YAxis> y_axes;
+  for (const Panel& p : f.panels) y_axes.push_back(yAxis(p));
+  const int left_margin = leftMargin(y_axes);
+  const int legend = legendWidth(f);
+  // very long legend names are clipped at the image edge rather than squeezing the plot away
+  const int right_margin = legend > 0 ? std::min(legend + 2 * kLegendGap, f.width_px / 2) : 24;
+  for (std::size_t i = 0; i < f.panels.size(); ++i)
+    drawPanel(img, f, f.panels[i], xr, y_axes[i], kTitleHeight + static_cast<int>(i) * f.panel_height_px,
+              left_margin, right_margin, i + 1 == f.panels.size());
+  const cv::Size sz = textSize(f.title, kTitleScale, 2);
+  text(img, f.title, {(img.cols - sz.width) / 2, 12 + sz.height}, kTitleScale, 2);
+  return img;
+}
+
+bool fail(std::string* error, std::string message) {
+  if (error) *error = std::move(message);
+  return false;
+}
+
+}  // namespace
+
+Rgb seriesColor(std::size_t index) {
+  static constexpr std::array<Rgb, 10> kPalette{{{31, 119, 180},
+                                                 {230, 110, 0},
+                                                 {44, 160, 44},
+                                                 {214, 39, 40},
+                                                 {148, 103, 189},
+                                                 {140, 86, 75},
+                                                 {227, 119, 194},
+                                                 {110, 110, 110},
+                                                 {170, 170, 20},
+                                                 {23, 170, 190}}};
+  return kPalette[index % kPalette.size()];
+}
+
+std::vector<PolylineRun> decimateMinMax(std::span<const double> x, std::span<const double> y, double x_min,
+                                        double x_max, int columns) {
+  const std::size_t n = std::min(x.size(), y.size());
+  const double scale = columns / (x_max - x_min);
+  auto column = [&](double v) { return static_cast<long long>(std::floor((v - x_min) * scale)); };
+
+  std::vector<PolylineRun> runs;
+  std::size_t i = 0;
+  while (i < n) {
+    if (!std::isfinite(x[i]) || !std::isfinite(y[i])) {
+      ++i;
+      continue;
+    }
+    std::size_t end = i;
+    while (end < n && std::isfinite(x[end]) && std::isfinite(y[end])) ++end;
+    PolylineRun run;
+    if (end - i <= static_cast<std::size_t>(4 * std::max(columns, 1))) {
+      run.x.assign(x.begin() + static_cast<std::ptrdiff_t>(i), x.begin() + static_cast<std::ptrdiff_t>(end));
+      run.y.assign(y.begin() + static_cast<std::ptrdiff_t>(i), y.begin() + static_cast<std::ptrdiff_t>(end));
+    } else {
+      // one bucket = consecutive samples in one pixel column
+      for (std::size_t b = i; b < end;) {
+        const long long col = column(x[b]);
+        std::size_t e = b, lo = b, hi = b;
+        while (e < end && column(x[e]) == col) {
+          if (y[e] < y[lo]) lo = e;
+          if (y[e] > y[hi]) hi = e;
+          ++e;
+        }
+        std::array<std::size_t, 4> keep{b, std::min(lo, hi), std::max(lo, hi), e - 1};
+        for (std::size_t k = 0; k < keep.size(); ++k) {
+          if (k > 0 && keep[k] == keep[k - 1]) continue;
+          run.x.push_back(x[keep[k]]);
+          run.y.push_back(y[keep[k]]);
+        }
+        b = e;
+      }
+    }
+    runs.push_back(std::move(run));
+    i = end;
+  }
+  return runs;
+}
+
+bool writePlotPng(const Figure& figure, const std::string& path, std::string* error) {
+  if (figure.panels.empty()) return fail(error, "plot '" + path + "': the figure has no panel");
+  if (figure.width_px < 300 || figure.panel_height_px < 120)
+    return fail(error, "plot '" + path + "': the figure is too small (width >= 300 px, panel height >= 120 px)");
+  const std::filesystem::path target(path);
+  std::error_code ec;
+  if (target.has_parent_path() && !std::filesystem::is_directory(target.parent_path(), ec))
+    return fail(error, "plot '" + path + "': directory '" + target.parent_path().string() + "' does not exist");
+
+  std::vector<std::uint8_t> png;
+  try {
+    if (!cv::imencode(".png", render(figure), png)) return fail(error, "plot '" + path + "': PNG encoding failed");
+  } catch (const std::exception& e) {
+    return fail(error, "plot '" + path + "': drawing failed: " + e.what());
+  }
+
+  const std::string partial = path + ".part";
+  {
+    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+    if (!out) return fail(error, "plot '" + path + "': cannot open '" + partial + "' for writing: " + std::strerror(errno));
+    out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+    out.close();
+    if (!out) {
+      std::filesystem::remove(partial, ec);
+      return fail(error, "plot '" + path + "': writing '" + partial + "' failed");
+    }
+  }
+  std::filesystem::rename(partial, target, ec);
+  if (ec) {
+    const std::string why = ec.message();
+    std::filesystem::remove(partial, ec);
+    return fail(error, "plot '" + path + "': cannot move the finished file into place: " + why);
+  }
+  return true;
+}
+
+}  // namespace imubench::eval
