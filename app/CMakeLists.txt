@@ -1,1 +1,41 @@
-# (placeholder)
+# imubench_app: the YAML configuration layer, run pipeline and file writers (everything but main),
+# a static library so the tests can drive it. yaml-cpp is used here and nowhere else.
+# imubench: the one executable, linking every library of the project.
+
+# the version string of metrics.json: project version plus the git hash at configure time
+set(IMUBENCH_GIT_HASH "")
+find_package(Git QUIET)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short HEAD
+                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                  OUTPUT_VARIABLE IMUBENCH_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE
+                  ERROR_QUIET)
+endif()
+if(IMUBENCH_GIT_HASH)
+  set(IMUBENCH_VERSION_STRING "${PROJECT_VERSION} (git ${IMUBENCH_GIT_HASH})")
+else()
+  set(IMUBENCH_VERSION_STRING "${PROJECT_VERSION}")
+endif()
+
+add_library(imubench_app STATIC
+  src/errors.cpp
+  src/format.cpp
+  src/yaml_reader.cpp
+  src/yaml_writer.cpp
+  src/params_doc.cpp
+  src/csv.cpp
+  src/json.cpp
+  src/run_folder.cpp
+  src/scenario.cpp
+  src/summary.cpp
+  src/run.cpp
+  src/cli.cpp)
+target_include_directories(imubench_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(imubench_app PUBLIC
+  imubench_core imubench::truth imubench::sensor imubench::estimator imubench::metrics imubench::report
+  yaml-cpp)
+target_compile_definitions(imubench_app PRIVATE
+  IMUBENCH_VERSION_STRING="${IMUBENCH_VERSION_STRING}")
+
+add_executable(imubench main.cpp)
+target_link_libraries(imubench PRIVATE imubench_app)

@@ -1,1 +1,10 @@
-# (placeholder: filled by its area)
+# app: YAML configuration layer, CLI, run folder, file writers; regression runs of short scenarios.
+imubench_add_test(app_config_test
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cli/yaml_params_test.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/cli/writers_test.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/cli/scenarios_test.cpp
+  LIBS imubench_app)
+imubench_add_test(app_regression_test
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/regression/run_test.cpp
+  LIBS imubench_app)

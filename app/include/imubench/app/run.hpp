@@ -1,0 +1,71 @@
+#pragma once
+// The run pipeline: scenario -> simulate (MuJoCo truth) -> measure (sensor model) -> every
+// estimator -> score -> files and PNGs in an atomically committed run folder.
+//
+// Determinism: the files depend only on the scenario and the seed. Estimators run in parallel
+// threads but share no mutable state, each writes its own result slot, and the files are
+// written in a fixed order of content; wall times go to timing.json and stdout only.
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <filesystem>
+#include <iosfwd>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "imubench/app/scenario.hpp"
+#include "imubench/core/streams.hpp"
+#include "imubench/eval/attitude_error.hpp"
+#include "imubench/eval/stop_deviation.hpp"
+#include "imubench/sim/sensor_model.hpp"
+
+namespace imubench::app {
+
+struct RunOptions {
+  std::filesystem::path out_dir;  ///< the run folder to create
+  bool force = false;             ///< replace out_dir if it exists (only once the new run completed)
+  unsigned threads = 0;           ///< worker threads for estimators and files; 0 = hardware threads
+  bool plots = true;              ///< draw the PNG report
+};
+
+/// One estimator's output over the run and its scores.
+struct EstimatorResult {
+  EstimatorSpec spec;
+  std::vector<Eigen::Quaterniond> q_WB;        ///< estimate after each sample
+  std::vector<std::string> diagnostic_names;   ///< the estimator's diagnosticNames()
+  std::vector<double> diagnostics;             ///< row-major: sample k, channel j at k * names + j
+  std::vector<double> heading_error_signed_rad;  ///< yaw of the error quaternion per sample
+  eval::AttitudeMetrics attitude;              ///< RMSE over t >= warmup_s
+  eval::StopDeviation stops;                   ///< heading deviation at stops
+  double hard_iron_error_uT = std::numeric_limits<double>::quiet_NaN();  ///< |V^ - V| at the end (estimators that expose V^)
+  double soft_iron_error = std::numeric_limits<double>::quiet_NaN();     ///< scale-free |W^/cbrt det - W/cbrt det|_F at the end
+  double mag_calibrated_time_s = std::numeric_limits<double>::quiet_NaN();  ///< first time the calibration gate was open
+
+  /// One diagnostic channel over the run (empty if the estimator has no such channel).
+  std::vector<double> channel(const std::string& name) const;
+};
+
+/// Feeds the stream to a fresh estimator of spec: dt = t[k] - t[k-1], the first nominal_dt_s.
+EstimatorResult runEstimator(const EstimatorSpec& spec, const ImuStream& imu, double nominal_dt_s);
+
+/// Scores an estimator's output against the truth (attitude, stops, calibration).
+void scoreEstimator(EstimatorResult& result, const TruthStream& truth, const sim::SensorTruth& sensor_truth,
+                    const eval::EvalParams& params);
+
+struct RunResult {
+  std::filesystem::path folder;                ///< the committed run folder
+  std::filesystem::path summary;               ///< its summary.md
+  std::vector<std::filesystem::path> plots;    ///< its PNGs
+  std::vector<EstimatorResult> estimators;     ///< in scenario order
+};
+
+/// Runs a parsed scenario (seed already chosen) into options.out_dir and prints progress lines.
+/// Throws InputError if the folder cannot be used (before simulating), std::runtime_error if the
+/// run fails (then nothing is left behind).
+RunResult runScenario(const Scenario& scenario, const RunOptions& options, std::ostream& progress);
+
+/// "0.1.0 (git abc1234)": the version written into metrics.json.
+const char* softwareVersion();
+
+}  // namespace imubench::app

@@ -1,0 +1,69 @@
+#pragma once
+// A scenario: one YAML file describing a run (motion, environment, sensor, estimators, scoring),
+// parsed strictly into typed structs. The schema is documented in scenarios/README.md, which
+// `imubench params` regenerates from the same visit() lists the parser walks.
+//
+//   name: paper_desk_rotation_9axis     # required, [A-Za-z0-9_-]+ (also the results folder)
+//   description: "..."                  # optional
+//   seed: 1                             # default seed; --seed overrides
+//   simulation: {...}                   # sim::SimParams
+//   environment: {...}                  # sim::Environment
+//   motion: [{type: rest, ...}, {type: repeat, until_s: 670, phases: [...]}, ...]
+//   sensor: {gyro: {...}, accel: {...}, mag: {...}}
+//   estimators: [{name: paper, type: paper, params: {...}}, ...]
+//   evaluation: {...}                   # eval::EvalParams
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "imubench/estimator/registry.hpp"
+#include "imubench/eval/stop_deviation.hpp"
+#include "imubench/sim/environment.hpp"
+#include "imubench/sim/motion.hpp"
+#include "imubench/sim/sensor_model.hpp"
+#include "imubench/sim/simulate.hpp"
+
+namespace imubench::app {
+
+struct Scenario {
+  std::string name;                 ///< required; names the results folder
+  std::string description;          ///< free text
+  std::uint64_t seed = 1;           ///< seed of the shake and of the sensor noise (--seed overrides)
+  sim::SimParams simulation;
+  sim::Environment environment;
+  sim::MotionScript motion;
+  sim::SensorParams sensor;
+  std::vector<EstimatorSpec> estimators;  ///< at least one, unique names
+  eval::EvalParams evaluation;
+
+  /// The plain members (not motion and estimators, which are lists of tagged items).
+  template <class V>
+  void visitHeader(V& v) {
+    v.value({"name", "-", 1.0, Range::any(), "scenario name, [A-Za-z0-9_-]+; the results folder"}, name);
+    v.value({"description", "-", 1.0, Range::any(), "free text"}, description);
+    v.value({"seed", "-", 1.0, Range::atLeast(0), "seed of the shake and the sensor noise (--seed overrides)"},
+            seed);
+    v.group("simulation", simulation);
+    v.group("environment", environment);
+    v.group("sensor", sensor);
+    v.group("evaluation", evaluation);
+  }
+};
+
+/// Parses and validates a scenario from YAML text; file names the source in messages.
+/// Throws InputError listing every problem ("file:line:col: key.path = value: reason").
+Scenario parseScenario(const std::string& yaml_text, const std::string& file);
+
+/// Reads and parses a scenario file (InputError if it cannot be read).
+Scenario loadScenario(const std::filesystem::path& path);
+
+/// The fully resolved scenario as YAML (every parameter, in YAML units, with unit comments);
+/// parseScenario() of it gives back the same configuration.
+std::string resolvedYaml(const Scenario& scenario);
+
+/// Markdown documentation of every scenario key: unit, default, valid range, meaning.
+std::string parametersMarkdown();
+
+}  // namespace imubench::app

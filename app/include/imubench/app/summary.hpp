@@ -1,0 +1,24 @@
+#pragma once
+// The run's scored outputs as text: metrics.json (one object per estimator, units in the key
+// names) and summary.md (tables laid out like the paper's tables 2 and 3, the paper's own rows
+// beside ours, an RMSE table, links to the PNGs).
+
+#include <string>
+#include <vector>
+
+#include "imubench/app/run.hpp"
+
+namespace imubench::app {
+
+struct RunRecord {
+  const Scenario& scenario;                     ///< seed = the seed used
+  double duration_s;                            ///< length of the run (s)
+  int turns;                                    ///< desk-rotation turns
+  const std::vector<EstimatorResult>& estimators;
+  std::vector<std::string> plots;               ///< PNG file names in the run folder
+};
+
+std::string metricsJson(const RunRecord& run);
+std::string summaryMarkdown(const RunRecord& run);
+
+}  // namespace imubench::app

@@ -1,0 +1,74 @@
+#include "imubench/app/run_folder.hpp"
+
+#include <unistd.h>
+
+#include <stdexcept>
+#include <system_error>
+#include <utility>
+
+#include "imubench/app/errors.hpp"
+
+namespace fs = std::filesystem;
+
+namespace imubench::app {
+namespace {
+
+fs::path siblingPath(const fs::path& target, const char* tag) {
+  fs::path p = target;
+  p += std::string(".") + tag + "-" + std::to_string(::getpid());
+  return p;
+}
+
+}  // namespace
+
+RunFolder::RunFolder(fs::path target, bool force) : target_(std::move(target)), force_(force) {
+  // "results/x/" would give an empty file name: normalise first
+  if (!target_.has_filename()) target_ = target_.parent_path();
+  std::error_code ec;
+  const fs::file_status status = fs::symlink_status(target_, ec);
+  if (fs::exists(status) && !force_) {
+    throw InputError(target_.string() + ": output folder already exists (use --force to replace it, or --out DIR)");
+  }
+  if (fs::exists(status) && !fs::is_directory(status)) {
+    throw InputError(target_.string() + ": exists and is not a folder; not replacing it");
+  }
+  const fs::path parent = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
+  fs::create_directories(parent, ec);
+  if (ec || !fs::is_directory(parent)) {
+    throw InputError(target_.string() + ": cannot create the parent folder " + parent.string() + ": " +
+                     (ec ? ec.message() : "not a directory"));
+  }
+  temp_ = siblingPath(target_, "partial");
+  fs::remove_all(temp_, ec);
+  if (!fs::create_directory(temp_, ec) || ec) {
+    throw InputError(target_.string() + ": cannot write into " + parent.string() + ": " +
+                     (ec ? ec.message() : "create_directory failed"));
+  }
+}
+
+RunFolder::~RunFolder() {
+  if (committed_) return;
+  std::error_code ec;
+  fs::remove_all(temp_, ec);
+}
+
+void RunFolder::commit() {
+  std::error_code ec;
+  fs::path old;
+  if (fs::exists(fs::symlink_status(target_, ec))) {
+    if (!force_) throw std::runtime_error(target_.string() + ": appeared during the run; not replacing it");
+    // move the old run aside first, so the target is never a mix of both
+    old = siblingPath(target_, "old");
+    fs::rename(target_, old, ec);
+    if (ec) throw std::runtime_error("cannot move the old " + target_.string() + " aside: " + ec.message());
+  }
+  fs::rename(temp_, target_, ec);
+  if (ec) {
+    if (!old.empty()) fs::rename(old, target_);
+    throw std::runtime_error("cannot move " + temp_.string() + " to " + target_.string() + ": " + ec.message());
+  }
+  committed_ = true;
+  if (!old.empty()) fs::remove_all(old, ec);
+}
+
+}  // namespace imubench::app

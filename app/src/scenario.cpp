@@ -1,0 +1,312 @@
+#include "imubench/app/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <sstream>
+#include <string_view>
+#include <type_traits>
+#include <utility>
+#include <variant>
+
+#include "imubench/app/errors.hpp"
+#include "imubench/app/params_doc.hpp"
+#include "imubench/app/yaml_reader.hpp"
+#include "imubench/app/yaml_writer.hpp"
+
+namespace imubench::app {
+namespace {
+
+/// Lets readParams()/documentParams() walk an estimator's type-dependent parameters.
+struct EstimatorParamsView {
+  EstimatorSpec& spec;
+  template <class V>
+  void visit(V& v) {
+    spec.visitParams(v);
+  }
+};
+
+template <class Variant, std::size_t... I>
+bool emplaceByType(Variant& v, std::string_view type, std::index_sequence<I...>) {
+  return ((std::variant_alternative_t<I, Variant>::kType == type ? (v.template emplace<I>(), true) : false) ||
+          ...);
+}
+
+template <class Variant, std::size_t... I>
+std::string typeList(std::index_sequence<I...>) {
+  std::string s;
+  ((s += (s.empty() ? "" : ", ") + std::string(std::variant_alternative_t<I, Variant>::kType)), ...);
+  return s;
+}
+
+template <class Variant>
+constexpr auto indicesOf() {
+  return std::make_index_sequence<std::variant_size_v<Variant>>{};
+}
+
+bool validName(const std::string& name, bool allow_upper) {
+  return !name.empty() && std::all_of(name.begin(), name.end(), [&](char c) {
+    const auto u = static_cast<unsigned char>(c);
+    return std::islower(u) != 0 || std::isdigit(u) != 0 || c == '_' ||
+           (allow_upper && (std::isupper(u) != 0 || c == '-'));
+  });
+}
+
+class ScenarioParser {
+ public:
+  ScenarioParser(std::string file) : file_(std::move(file)) {}
+
+  Scenario parse(const YAML::Node& root) {
+    Scenario s;
+    if (!root.IsMap()) {
+      errors_.push_back(locate(file_, root.Mark()) + "a scenario must be a YAML map (name:, motion:, ...)");
+      throw InputError(errors_);
+    }
+    YamlReader top(root, "", file_, errors_);
+    s.visitHeader(top);
+    if (!validName(s.name, true)) {
+      const YAML::Node* name = top.take("name");
+      const std::string where = name != nullptr ? locate(file_, name->Mark()) : top.where();
+      errors_.push_back(where + "name = \"" + s.name + "\": required, letters, digits, _ or -");
+    }
+    readMotion(top, s.motion);
+    readEstimators(top, s.estimators);
+    top.reportUnknownKeys();
+    if (!errors_.empty()) throw InputError(errors_);
+    return s;
+  }
+
+ private:
+  /// One item of a list of tagged maps: checks it is a map with a known `type`, emplaces that
+  /// alternative and reads its fields (and, for a repeat block, its phases).
+  template <class Variant>
+  bool readStep(const YAML::Node& item, const std::string& path, Variant& out) {
+    if (!item.IsMap()) {
+      errors_.push_back(locate(file_, item.Mark()) + path + " = " + showNode(item) +
+                        ": expected a map {type: ..., ...}");
+      return false;
+    }
+    YamlReader reader(item, path, file_, errors_);
+    const YAML::Node* type = reader.take("type");
+    std::string name;
+    if (type == nullptr) {
+      errors_.push_back(reader.where() + path + ".type: missing (one of: " +
+                        typeList<Variant>(indicesOf<Variant>()) + ")");
+      return false;
+    }
+    if (!reader.scalarText(*type, "type", name)) return false;
+    if (!emplaceByType(out, name, indicesOf<Variant>())) {
+      reader.error(*type, "type", "must be one of: " + typeList<Variant>(indicesOf<Variant>()));
+      return false;
+    }
+    std::visit(
+        [&](auto& phase) {
+          phase.visit(reader);
+          if constexpr (std::is_same_v<std::decay_t<decltype(phase)>, sim::RepeatBlock>) {
+            readPhaseList(reader, path + ".phases", phase.phases);
+          }
+        },
+        out);
+    reader.reportUnknownKeys();
+    return true;
+  }
+
+  template <class Step>
+  void readList(const YAML::Node& list, const std::string& path, std::vector<Step>& steps) {
+    if (!list.IsSequence() || list.size() == 0) {
+      errors_.push_back(locate(file_, list.Mark()) + path + " = " + showNode(list) +
+                        ": expected a non-empty list of {type: ..., ...}");
+      return;
+    }
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      Step step;
+      if (readStep(list[i], path + "[" + std::to_string(i) + "]", step)) steps.push_back(std::move(step));
+    }
+  }
+
+  void readPhaseList(YamlReader& block, const std::string& path, std::vector<sim::BasicPhase>& phases) {
+    const YAML::Node* list = block.take("phases");
+    if (list == nullptr) {
+      errors_.push_back(block.where() + path + ": missing (the phases of one cycle)");
+      return;
+    }
+    readList(*list, path, phases);
+  }
+
+  void readMotion(YamlReader& top, sim::MotionScript& motion) {
+    const YAML::Node* list = top.take("motion");
+    if (list == nullptr) {
+      errors_.push_back(top.where() + "motion: missing (a list of phases)");
+      return;
+    }
+    const std::size_t before = errors_.size();
+    readList(*list, "motion", motion.steps);
+    if (errors_.size() != before) return;  // cross-step rules only on a well-formed script
+    std::vector<std::string> problems;
+    motion.validate("motion", problems);
+    // MotionScript names its list "steps"; in YAML the list is the value of motion: itself
+    const std::string struct_path = "motion.steps";
+    for (auto p : problems) {
+      if (p.rfind(struct_path, 0) == 0) p.replace(0, struct_path.size(), "motion");
+      errors_.push_back(locate(file_, list->Mark()) + p);
+    }
+  }
+
+  void readEstimators(YamlReader& top, std::vector<EstimatorSpec>& specs) {
+    const YAML::Node* list = top.take("estimators");
+    if (list == nullptr || !list->IsSequence() || list->size() == 0) {
+      errors_.push_back((list != nullptr ? locate(file_, list->Mark()) : top.where()) +
+                        "estimators: expected a non-empty list of {name: ..., type: ..., params: {...}}");
+      return;
+    }
+    std::string valid_types;
+    for (const auto& [type_name, type] : estimatorTypes()) {
+      valid_types += (valid_types.empty() ? "" : ", ") + std::string(type_name);
+    }
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      const YAML::Node item = (*list)[i];
+      const std::string path = "estimators[" + std::to_string(i) + "]";
+      if (!item.IsMap()) {
+        errors_.push_back(locate(file_, item.Mark()) + path + " = " + showNode(item) +
+                          ": expected a map {name: ..., type: ..., params: {...}}");
+        continue;
+      }
+      YamlReader reader(item, path, file_, errors_);
+      EstimatorSpec spec;
+      std::string type_name;
+      reader.value({"name", "-", 1.0, Range::any(), ""}, spec.name);
+      const YAML::Node* name = reader.take("name");
+      const YAML::Node* type = reader.take("type");
+      const YAML::Node* params = reader.take("params");
+      reader.reportUnknownKeys();
+      if (name == nullptr) {
+        errors_.push_back(reader.where() + path + ".name: missing ([a-z0-9_]+, unique)");
+      } else if (!validName(spec.name, false)) {
+        reader.error(*name, "name", "must be [a-z0-9_]+ (it names est_<name>.csv)");
+      } else if (std::any_of(specs.begin(), specs.end(), [&](const auto& s) { return s.name == spec.name; })) {
+        reader.error(*name, "name", "duplicate estimator name (names must be unique)");
+      }
+      if (type == nullptr) {
+        errors_.push_back(reader.where() + path + ".type: missing (one of: " + valid_types + ")");
+        continue;
+      }
+      if (!reader.scalarText(*type, "type", type_name)) continue;
+      const auto parsed = estimatorTypeFromName(type_name);
+      if (!parsed) {
+        reader.error(*type, "type", "unknown estimator type; must be one of: " + valid_types);
+        continue;
+      }
+      spec.type = *parsed;
+      EstimatorParamsView view{spec};
+      const std::string params_path = path + ".params";
+      readParams(params != nullptr ? *params : YAML::Node(), params_path, file_, view, errors_);
+      std::vector<std::string> problems;
+      spec.validate(params_path, problems);
+      const std::string where = params != nullptr ? locate(file_, params->Mark()) : reader.where();
+      for (const auto& p : problems) errors_.push_back(where + p);
+      specs.push_back(std::move(spec));
+    }
+  }
+
+  std::string file_;
+  std::vector<std::string> errors_;
+};
+
+/// Writes one tagged list item (a phase) and, for a repeat block, its phases.
+template <class Variant>
+void writeStep(std::string& out, int indent, Variant& step) {
+  std::visit(
+      [&](auto& phase) {
+        using PhaseT = std::decay_t<decltype(phase)>;
+        YamlWriter item(out, indent, true);
+        item.line("type", PhaseT::kType, "");
+        phase.visit(item);
+        if constexpr (std::is_same_v<PhaseT, sim::RepeatBlock>) {
+          item.line("phases", "", "one cycle");
+          for (auto& inner : phase.phases) writeStep(out, indent + 4, inner);
+        }
+      },
+      step);
+}
+
+template <class Variant, std::size_t... I>
+void documentSteps(std::string& md, const std::string& path, std::index_sequence<I...>) {
+  (
+      [&] {
+        using PhaseT = std::variant_alternative_t<I, Variant>;
+        md += std::string("\n#### `type: ") + PhaseT::kType + "`\n\n";
+        md += markdownTable(documentParams<PhaseT>(path));
+      }(),
+      ...);
+}
+
+}  // namespace
+
+Scenario parseScenario(const std::string& yaml_text, const std::string& file) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(locate(file, e.mark) + "malformed YAML: " + e.msg);
+  }
+  return ScenarioParser(file).parse(root);
+}
+
+Scenario loadScenario(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in || std::filesystem::is_directory(path)) {
+    throw InputError(path.string() + ": cannot read the scenario file (does it exist?)");
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parseScenario(text.str(), path.string());
+}
+
+std::string resolvedYaml(const Scenario& scenario) {
+  Scenario s = scenario;  // visit() is non-const
+  std::string out =
+      "# Resolved scenario: every parameter with the value this run used (YAML units).\n"
+      "# `imubench run` of this file reproduces the run.\n";
+  YamlWriter top(out, 0);
+  s.visitHeader(top);
+  top.line("motion", "", "");
+  for (auto& step : s.motion.steps) writeStep(out, 4, step);
+  top.line("estimators", "", "");
+  for (auto& spec : s.estimators) {
+    YamlWriter item(out, 4, true);
+    item.line("name", yamlQuote(spec.name), "");
+    item.line("type", estimatorTypeName(spec.type), "");
+    item.line("params", "", "");
+    YamlWriter params(out, 6);
+    spec.visitParams(params);
+  }
+  return out;
+}
+
+std::string parametersMarkdown() {
+  std::string md;
+  Scenario defaults;
+  md += "### Top level, `simulation`, `environment`, `sensor`, `evaluation`\n\n";
+  std::vector<ParamDoc> rows;
+  ParamsDocVisitor top("", rows);
+  defaults.visitHeader(top);
+  md += markdownTable(rows);
+  md += "\n### `motion`: a list of phases, each `{type: <name>, ...}`\n";
+  documentSteps<sim::MotionStep>(md, "motion[]", indicesOf<sim::MotionStep>());
+  md += "\n`repeat` also takes `phases:`, a list of the phases above (not `repeat`): one cycle.\n";
+  md += "\n### `estimators`: a list of `{name: <[a-z0-9_]+, unique>, type: <name>, params: {...}}`\n";
+  for (const auto& [type_name, type] : estimatorTypes()) {
+    EstimatorSpec spec;
+    spec.type = type;
+    md += std::string("\n#### `type: ") + type_name + "`\n\n";
+    std::vector<ParamDoc> est_rows;
+    ParamsDocVisitor visitor("params", est_rows);
+    spec.visitParams(visitor);
+    md += est_rows.empty() ? std::string("(no parameters)\n") : markdownTable(est_rows);
+  }
+  return md;
+}
+
+}  // namespace imubench::app
