@@ -1,5 +1,6 @@
 #include "imubench/estimator/bias_tracker.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace imubench {
@@ -29,8 +30,17 @@ const Eigen::Vector3d& BiasTracker::update(const Eigen::Vector3d& gyr_B, const E
   s.still_timer_s = candidate ? s.still_timer_s + dt_s : 0.0;
   s.still = candidate && s.still_timer_s >= params_.still_time_s;
 
+  // the sample eq. 3 learns from: learn_delay_samples back, once the delay line holds it
+  const int length = static_cast<int>(s.delay_line.size());
+  s.delay_head = (s.delay_head + 1) % length;
+  s.delay_line[s.delay_head] = gyr_B;
+  s.delay_count = std::min(s.delay_count + 1, length);
+  const int delay = params_.learn_delay_samples;
+  const Eigen::Vector3d& learn_from = s.delay_line[(s.delay_head - delay + length) % length];
+  s.still = s.still && s.delay_count > delay;
+
   // eq. 3: learn the bias only while still
-  if (s.still) s.bias = (1.0 - params_.beta) * gyr_B + params_.beta * s.bias;
+  if (s.still) s.bias = (1.0 - params_.beta) * learn_from + params_.beta * s.bias;
 
   s.previous_rate_norm = rate_norm;
   s.has_previous = true;

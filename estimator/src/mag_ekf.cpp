@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 
 #include "imubench/estimator/quaternion.hpp"
@@ -64,7 +65,8 @@ Eigen::Vector3d MagEkf::correct(const Eigen::Vector3d& m_B) const {
 
 double MagEkf::observability() const {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> eig(state_.information, Eigen::EigenvaluesOnly);
-  return eig.eigenvalues()(0);
+  // an eigenvalue of a PSD matrix: round-off below 0 means 0
+  return std::max(0.0, eig.eigenvalues()(0));
 }
 
 Eigen::Vector3d MagEkf::measurementModel(const Vector15& x) {

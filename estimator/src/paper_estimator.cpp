@@ -76,8 +76,7 @@ void PaperEstimator::step(const ImuSample& sample, double dt_s) {
   diag_.mag_rejected = !field_usable;
   if (field_usable) {
     const bool was_open = gate_.calibrated();
-    // the observability is an eigenvalue of a PSD matrix: round-off below 0 means 0
-    if (gate_.update(diag_.field_norm_uT, dt_s, std::max(0.0, mag_ekf_.observability())) && !was_open) {
+    if (gate_.update(diag_.field_norm_uT, dt_s, mag_ekf_.observability()) && !was_open) {
       onGateOpen(diag_.field_norm_uT);
     }
   }

@@ -103,7 +103,11 @@ TEST_P(EstimatorContract, ConvergesFromAWrongStartAtRest) {
   const Eigen::Quaterniond truth =
       Eigen::Quaterniond(Eigen::AngleAxisd(60 * kDegToRad, Eigen::Vector3d::UnitZ())) *
       Eigen::Quaterniond(Eigen::AngleAxisd(30 * kDegToRad, Eigen::Vector3d(1, 1, 0).normalized()));
-  auto est = makeEstimator(specFor(GetParam(), InitialAttitude::kIdentity));
+  EstimatorSpec spec = specFor(GetParam(), InitialAttitude::kIdentity);
+  // at rest nothing excites the EKF, so paper's default gate stays shut (calibration_gate.hpp);
+  // the paper's own gate rule lets the fusion's convergence be what this tests
+  spec.paper.gate.min_observability = 0.0;
+  auto est = makeEstimator(spec);
   ImuSample s;
   s.acc_B = truth.conjugate() * Eigen::Vector3d(0, 0, kG);
   s.mag_B = truth.conjugate() * earthField_uT();

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "calibration_test_support.hpp"
@@ -18,6 +19,7 @@ const Eigen::Vector3d kBias_B = Eigen::Vector3d(0.5, -0.3, 0.2) * kDegToRad;
 TEST(BiasTracker, EquationsTwoAndThreeByHand) {
   BiasTrackerParams params;
   params.still_time_s = 0.0;
+  params.learn_delay_samples = 0;  // the literal eq. 3: learn from the current sample
   BiasTracker tracker(params);
   const Eigen::Vector3d g(0.01, 0.0, 0.0);
   // the first sample has no change to measure and is never still; every later one is (d = 0)
@@ -35,7 +37,9 @@ TEST(BiasTracker, EquationsTwoAndThreeByHand) {
 }
 
 TEST(BiasTracker, StillnessMustHoldForStillTime) {
-  BiasTrackerParams params;  // still_time_s = 1 s
+  BiasTrackerParams params;
+  params.still_time_s = 1.0;
+  params.learn_delay_samples = 0;
   BiasTracker tracker(params);
   for (int k = 0; k <= 90; ++k) tracker.update(kBias_B, kGravity_B, 0.01);
   EXPECT_FALSE(tracker.still());  // 0.9 s of stillness
@@ -65,15 +69,15 @@ TEST(BiasTracker, HandMotionIsNotTakenForStillness) {
   }
 }
 
-// 5 s at rest to learn the bias, then 10 s on a turntable at a constant 60 deg/s about z
+// 8 s at rest to learn the bias, then 10 s on a turntable at a constant 60 deg/s about z
 Eigen::Vector3d biasAfterTurntable(bool guard, bool* still_on_turntable) {
   BiasTrackerParams params;
   params.guard = guard;
   BiasTracker tracker(params);
   testing::Gaussian noise(22);
   const Eigen::Vector3d turn_B(0.0, 0.0, 60.0 * kDegToRad);
-  for (int k = 0; k < 1500; ++k) {
-    const Eigen::Vector3d omega_B = k < 500 ? Eigen::Vector3d::Zero() : turn_B;
+  for (int k = 0; k < 1800; ++k) {
+    const Eigen::Vector3d omega_B = k < 800 ? Eigen::Vector3d::Zero() : turn_B;
     tracker.update(omega_B + kBias_B + noise.normal3(testing::kGyroSigma100Hz), kGravity_B + noise.normal3(0.02),
                    0.01);
   }
@@ -95,6 +99,28 @@ TEST(BiasTracker, GuardKeepsTurntableOutOfTheBias) {
   EXPECT_FALSE(still);
   EXPECT_LT((bias - kBias_B).norm(), 0.03 * kDegToRad);
 }
+
+// 5 s at rest, then the start of a smooth desk turn about z: the rate rises as 21 t^2 deg/s
+// (raised cosine to 216 deg/s over 10 s). |gyr| changes slowly at first, so the stillness test
+// only fails some tenths of a second in; the literal eq. 3 has learnt that slow start as bias.
+double biasErrorAtTurnStart_dps(int learn_delay_samples) {
+  BiasTrackerParams params;
+  params.learn_delay_samples = learn_delay_samples;
+  BiasTracker tracker(params);
+  testing::Gaussian noise(23);
+  for (int k = 0; k < 700; ++k) {
+    const double t_turn = std::max(0.0, 0.01 * k - 5.0);
+    const double rate = 216.0 * kDegToRad * 0.5 * (1.0 - std::cos(2.0 * kPi * t_turn / 10.0));
+    tracker.update(Eigen::Vector3d(0.0, 0.0, -rate) + kBias_B + noise.normal3(testing::kGyroSigma100Hz),
+                   kGravity_B, 0.01);
+  }
+  EXPECT_FALSE(tracker.still());
+  return (tracker.bias() - kBias_B).norm() * kRadToDeg;
+}
+
+TEST(BiasTracker, LiteralRuleLearnsTheStartOfATurn) { EXPECT_GT(biasErrorAtTurnStart_dps(0), 0.1); }
+
+TEST(BiasTracker, DelayedLearningKeepsTheStartOfATurnOut) { EXPECT_LT(biasErrorAtTurnStart_dps(100), 0.03); }
 
 TEST(BiasTracker, StateRoundTripsAndResetRestoresInitialBias) {
   BiasTrackerParams params;

@@ -101,12 +101,9 @@ Synthetic makeStream() {
   return s;
 }
 
-// The paper's gate rule alone (min_observability = 0) opens during the first rest, where |h^| is
-// steady whatever the calibration; this test asks for some excitation first (calibration_gate.hpp).
 PaperEstimatorParams testParams() {
   PaperEstimatorParams p;
   p.fusion.declination_rad = kDeclination;
-  p.gate.min_observability = 1.0;
   return p;
 }
 
@@ -160,6 +157,17 @@ TEST(PaperEstimator, GateOpensAfterTheShakeAndTheHeadingJumpsOnce) {
   EXPECT_EQ(r.heading_resets[0], r.gate_open);
   // right after the jump the heading is the calibrated magnetic heading
   EXPECT_LT(std::abs(headingErrorDeg(r.q_WB[r.gate_open], s.q_WB[r.gate_open])), 15.0);
+}
+
+// The paper's gate rule alone opens on the first rest, where |h^| is steady whatever the
+// calibration: the reason for the observability condition (calibration_gate.hpp).
+TEST(PaperEstimator, PaperGateRuleAloneOpensBeforeTheShake) {
+  const Synthetic& s = stream();
+  PaperEstimatorParams p = testParams();
+  p.gate.min_observability = 0.0;
+  const RunResult r = run(p, s.imu);
+  EXPECT_GE(r.gate_open, 0);
+  EXPECT_LT(r.gate_open, s.shake_begin + 10);  // decided on rest data
 }
 
 // Heading error = (how wrong the calibrated field's own heading is) + (how far the fusion is from

@@ -13,8 +13,19 @@
 // (paper-faithful); the testbench shows both.
 // alpha and beta are per-sample weights, as in the paper, so their time constants scale with the
 // sample rate (tau = dt / (1 - beta)).
+//
+// [decision] Which samples eq. 3 learns from. The paper says the gyro output *during* a span that
+// passed the test is the bias. The test only fails some time after a motion starts (d^ is a
+// low-pass), so learning from the current sample takes in the slow start of every turn. By default
+// eq. 3 therefore learns from the sample learn_delay_samples back, which lies inside the verified
+// span as long as still_time_s covers the delay; learn_delay_samples = 0 is the literal reading.
+//
+// Default thresholds (the paper gives none; it asks for "a very small threshold"): at rest d^ sits
+// near E| |n_k| - |n_{k-1}| | ~ 1.1 sqrt(2) sigma, 0.1 deg/s for 7 mdps/sqrt(Hz) at 100 Hz, so
+// eps_d = 0.2 deg/s is just above that floor; T_still = 2 s.
 
 #include <Eigen/Core>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -22,11 +33,15 @@
 
 namespace imubench {
 
+/// Longest learning delay the tracker can hold (samples); its delay line is this long, on the stack.
+inline constexpr int kMaxLearnDelaySamples = 256;
+
 struct BiasTrackerParams {
   double alpha = 0.9;                              ///< eq. 2 weight of the previous filtered |gyr| change, per sample (-)
   double beta = 0.99;                              ///< eq. 3 weight of the previous bias, per sample (-); 1 s at 100 Hz
-  double still_threshold = 0.5 * kDegToRad;        ///< eps_d: filtered |gyr| change below which the gyro may be still (rad/s)
-  double still_time_s = 1.0;                       ///< T_still: how long the test must hold before the bias is learnt (s)
+  double still_threshold = 0.2 * kDegToRad;        ///< eps_d: filtered |gyr| change below which the gyro may be still (rad/s)
+  double still_time_s = 2.0;                       ///< T_still: how long the test must hold before the bias is learnt (s)
+  int learn_delay_samples = 100;                   ///< [decision] eq. 3 learns from the sample this far back (samples); 0 = current
   bool guard = false;                              ///< add the rate and gravity guard ([decision], not in the paper)
   double guard_rate_max = 3.0 * kDegToRad;         ///< guard: largest |gyr - b^| taken as still (rad/s)
   double guard_accel_tol_mps2 = 0.5;               ///< guard: largest | |f| - G | taken as still (m/s^2)
@@ -43,6 +58,9 @@ struct BiasTrackerParams {
              "filtered |gyr| change below which the gyro may be rotation-still"}, still_threshold);
     v.value({"still_time_s", "s", 1.0, Range::atLeast(0.0),
              "time the stillness test must hold before the bias is learnt"}, still_time_s);
+    v.value({"learn_delay_samples", "samples", 1.0, Range::closed(0.0, kMaxLearnDelaySamples),
+             "eq. 3 learns from the sample this far back, inside the verified still span (0: current)"},
+            learn_delay_samples);
     v.value({"guard", "-", 1.0, Range::any(),
              "also require a small rate and |f| close to G (rejects constant-rate turns)"}, guard);
     v.value({"guard_rate_max_dps", "deg/s", kRadToDeg, Range::above(0.0),
@@ -64,6 +82,9 @@ class BiasTracker {
     double still_timer_s = 0.0;                      ///< how long the stillness test has held (s)
     bool has_previous = false;                       ///< false until the first sample
     bool still = false;                              ///< rotation-still at the last sample
+    std::array<Eigen::Vector3d, kMaxLearnDelaySamples + 1> delay_line{};  ///< last gyr~ samples, ring (rad/s)
+    int delay_head = 0;                              ///< index of the newest sample in delay_line
+    int delay_count = 0;                             ///< how many samples delay_line holds
   };
 
   explicit BiasTracker(const BiasTrackerParams& params);

@@ -7,9 +7,13 @@
 // stable_time_s, the magnetometer is declared calibrated and may enter the nine-axis fusion.
 // The gate is latched: once open it stays open until reset() (a later disturbance is the trust
 // function's job, eq. 11, not the gate's).
-// [decision] Optionally the timer also requires the EKF's observability to be at least
-// min_observability; 0 (the default) is the paper's rule. At rest |h^| is steady whether or not
-// the calibration is right, so the paper's rule alone can open before the calibration shake.
+// [decision] The timer also requires the EKF's observability (MagEkf::observability(), about the
+// number of samples' worth of field directions spread over the sphere) to be at least
+// min_observability. At rest |h^| is steady whether or not the calibration is right, so the
+// paper's rule alone (min_observability = 0) opens during a rest before the calibration shake
+// and fuses an uncalibrated field. Directions spread evenly over the sphere add 1/3 per sample;
+// a rest adds next to nothing (0.01 to 0.03 after seconds). The default, 1, asks for a few
+// samples' worth of 3-D excitation; a 5 s shake gives from a few to over a hundred.
 
 #include <limits>
 #include <string>
@@ -23,7 +27,7 @@ struct CalibrationGateParams {
   int window_samples = 100;        ///< N, length of the sliding window of |h^| (samples); 1 s at 100 Hz
   double rms_threshold_uT = 0.5;   ///< tau_rmse: RMS deviation of |h^| below which it counts as steady (uT)
   double stable_time_s = 1.0;      ///< T_stable: how long the RMS must stay below tau (s)
-  double min_observability = 0.0;  ///< [decision] least EKF observability for the timer to run (-); 0 = paper
+  double min_observability = 1.0;  ///< [decision] least EKF observability for the timer to run (-); 0 = paper
 
   template <class V>
   void visit(V& v) {
