@@ -37,6 +37,9 @@ sensor:
 
 estimators:
   - {name: paper, type: paper, params: {fusion: {declination_deg: -7}}}
+  # the paper read literally where it is silent: eq. 3 learns from the current sample and the
+  # gate needs no excitation (bias_tracker.hpp, calibration_gate.hpp)
+  - {name: paper_literal, type: paper, params: {fusion: {declination_deg: -7}, bias_tracker: {learn_delay_samples: 0}, gate: {min_observability: 0}}}
   - {name: mahony6, type: mahony6}
   - {name: mahony9_raw, type: mahony9_raw, params: {declination_deg: -7}}
   - {name: madgwick6, type: madgwick6}
@@ -44,6 +47,12 @@ estimators:
 
 evaluation:
   warmup_s: 13                                   # RMSE from the put-back on (after the shake)
-  reference: first_stop_after_calibration
+  # The paper's reference segment is rows 3500-4500 (35-45 s) of its 9-axis log, some 20-30 s after
+  # its calibration shake: it notes that the heading settles only after the EKF has converged. Ours
+  # is the matching stop, the one that begins 20 s after the shake ends (33.0-39.5 s, trimmed by
+  # 0.5 s). `reference: first_stop_after_calibration` scores from the 13-23 s stop instead.
+  reference: time_range
+  reference_start_s: 33.5
+  reference_end_s: 39
   stop_trim_s: 0.5
   min_stop_duration_s: 1.5

@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
 #include "imubench/app/scenario.hpp"
 #include "test_support.hpp"
 
@@ -16,7 +19,10 @@ TEST(Scenarios, PaperNineAxisIsTable3) {
   EXPECT_EQ(s.name, "paper_desk_rotation_9axis");
   EXPECT_DOUBLE_EQ(sim::totalDuration(s.motion), 670.0);
   EXPECT_EQ(sim::totalTurns(s.motion), 117);
-  ASSERT_EQ(s.estimators.size(), 5u);
+  std::vector<std::string> names;
+  for (const auto& e : s.estimators) names.push_back(e.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"paper", "paper_literal", "mahony6", "mahony9_raw", "madgwick6",
+                                             "madgwick9_raw"}));
   EXPECT_EQ(s.estimators[0].type, EstimatorType::kPaper);
   EXPECT_DOUBLE_EQ(s.sensor.gyro.noise_density, 0.007 * kDegToRad);
   EXPECT_EQ(s.sensor.mag.hard_iron, Eigen::Vector3d(25, -40, 15));
