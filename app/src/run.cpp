@@ -18,6 +18,7 @@
 #include "imubench/app/summary.hpp"
 #include "imubench/estimator/quaternion.hpp"
 #include "imubench/eval/figures.hpp"
+#include "imubench/eval/plot.hpp"
 
 namespace fs = std::filesystem;
 
@@ -298,15 +299,17 @@ RunResult runScenario(const Scenario& scenario, const RunOptions& options, std::
                   "field_norm.png", error);
       });
     }
-    std::vector<eval::Series> trust = channelSeries(results, t, "xi_a", "xi_a");
-    for (auto& s : channelSeries(results, t, "xi_m", "xi_m")) trust.push_back(std::move(s));
-    if (!trust.empty()) {
+    // one panel per trust function: both live in [0, 1] and would hide each other in one
+    eval::Figure trust;
+    trust.title = "Trust functions of the accelerometer (eq. 9) and magnetometer (eq. 11)";
+    trust.x_label = "time (s)";
+    trust.panels = {eval::Panel{"", "xi_a (-)", channelSeries(results, t, "xi_a", "xi_a"), 0.0, 1.05},
+                    eval::Panel{"", "xi_m (-)", channelSeries(results, t, "xi_m", "xi_m"), 0.0, 1.05}};
+    if (!trust.panels[0].series.empty()) {
       plots.push_back("trust.png");
       jobs.emplace_back([&, trust] {
         std::string error;
-        checkPlot(eval::plotSeries((dir / "trust.png").string(), "Trust of the accelerometer and magnetometer",
-                                   "time (s)", "trust (-)", trust, &error),
-                  "trust.png", error);
+        checkPlot(eval::writePlotPng(trust, (dir / "trust.png").string(), &error), "trust.png", error);
       });
     }
   }

@@ -35,6 +35,14 @@ std::string fixed(double x, int decimals) {
   return s;
 }
 
+// which segment the deviations are relative to, in words
+std::string referenceText(const eval::EvalParams& evaluation) {
+  if (evaluation.reference == eval::EvalParams::ReferenceMode::kTimeRange) {
+    return "t = " + fixed(evaluation.reference_start_s, 1) + " to " + fixed(evaluation.reference_end_s, 1) + " s";
+  }
+  return "the first stop after the calibration shake";
+}
+
 }  // namespace
 
 std::string metricsJson(const RunRecord& run) {
@@ -79,8 +87,8 @@ std::string summaryMarkdown(const RunRecord& run) {
   md += "Software " + std::string(softwareVersion()) + ". Configuration: `resolved.yaml`; figures: `metrics.json`.\n\n";
 
   md += "## Heading deviation at stops (like the paper's tables 2 and 3)\n\n";
-  md += "Deviation of each stop's mean heading error from the reference stop (the first stop after "
-        "the calibration shake); drift rate = least-squares slope over the stops.\n\n";
+  md += "Deviation of each stop's mean heading error from the reference segment (" + referenceText(s.evaluation) +
+        "); drift rate = least-squares slope over the stops.\n\n";
   md += "| run | length | turns | method | start dev. | final dev. | max abs dev. | drift rate |\n";
   md += "|---|---|---|---|---|---|---|---|\n";
   const std::string length = fixed(run.duration_s, 0) + " s";
