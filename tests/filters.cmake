@@ -21,3 +21,7 @@ if(IMUBENCH_BUILD_BENCHMARKS)
   add_executable(estimator_bench ${CMAKE_CURRENT_SOURCE_DIR}/bench/estimator_bench.cpp)
   target_link_libraries(estimator_bench PRIVATE imubench::estimator benchmark::benchmark_main)
 endif()
+
+# zero heap allocations per step, for every registered estimator
+imubench_add_test(no_allocation_test
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/properties/no_allocation_test.cpp LIBS imubench::estimator)
