@@ -11,6 +11,8 @@
 #include "imubench/estimator/quaternion.hpp"
 #include "imubench/estimator/registry.hpp"
 
+#include "../estimator_test_support.hpp"
+
 namespace imubench {
 namespace {
 
@@ -64,16 +66,7 @@ std::vector<ImuSample> randomStream(int n, unsigned seed) {
   return out;
 }
 
-double diagnostic(const Estimator& e, std::string_view name) {
-  const auto names = e.diagnosticNames();
-  std::vector<double> values(names.size());
-  e.diagnostics(values);
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    if (names[i] == name) return values[i];
-  }
-  ADD_FAILURE() << "no diagnostic " << name;
-  return std::nan("");
-}
+using testing::diagnostic;
 
 template <class T>
 bool roundTripState(Estimator& a, Estimator& fresh) {

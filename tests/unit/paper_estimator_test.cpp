@@ -13,6 +13,8 @@
 
 #include "imubench/estimator/quaternion.hpp"
 
+#include "../estimator_test_support.hpp"
+
 namespace imubench {
 namespace {
 
@@ -112,16 +114,7 @@ double headingErrorDeg(const Eigen::Quaterniond& est, const Eigen::Quaterniond& 
   return kRadToDeg * 2.0 * std::atan(e.z() / e.w());
 }
 
-double diagnostic(const Estimator& e, std::string_view name) {
-  const auto names = e.diagnosticNames();
-  std::vector<double> values(names.size());
-  e.diagnostics(values);
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    if (names[i] == name) return values[i];
-  }
-  ADD_FAILURE() << "no diagnostic " << name;
-  return std::nan("");
-}
+using testing::diagnostic;
 
 struct RunResult {
   std::vector<Eigen::Quaterniond> q_WB;
