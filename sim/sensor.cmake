@@ -2,6 +2,7 @@
 # Links imubench::core and Eigen only (no MuJoCo).
 add_library(imubench_sensor
   ${CMAKE_CURRENT_SOURCE_DIR}/src/rng.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/sensor_error_terms.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/sensor_model.cpp)
 add_library(imubench::sensor ALIAS imubench_sensor)
 target_include_directories(imubench_sensor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

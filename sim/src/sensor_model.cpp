@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "imubench/sim/rng.hpp"
+#include "imubench/sim/sensor_error_terms.hpp"
 
 namespace imubench::sim {
 namespace {
@@ -51,99 +52,183 @@ double nominalDt(const TruthStream& truth) {
 /// Per-sample std (unit of density * sqrt(Hz)) of white noise of the given density.
 double whiteNoiseSigma(double noise_density, double dt_s) { return noise_density / std::sqrt(dt_s); }
 
-Eigen::Vector3d gaussian3(Rng& rng) {
-  // named draws fix the order x, y, z (the order of evaluation of arguments is unspecified)
-  const double x = rng.gaussian();
-  const double y = rng.gaussian();
-  const double z = rng.gaussian();
-  return {x, y, z};
-}
-
 /// Bias constant over a run: fixed part plus a per-axis N(0, sigma^2) draw.
 Eigen::Vector3d drawConstantBias(const Eigen::Vector3d& fixed, double sigma, Rng& rng) {
   return fixed + sigma * gaussian3(rng);
 }
 
-/// Bias at each sample: b_0 given, b_k = b_k-1 + random_walk * sqrt(dt) * N(0, I).
-std::vector<Eigen::Vector3d> biasRandomWalk(const Eigen::Vector3d& b_0, double random_walk,
-                                            double dt_s, std::size_t n, Rng& rng) {
-  const double step_sigma = random_walk * std::sqrt(dt_s);
-  std::vector<Eigen::Vector3d> b(n);
-  b[0] = b_0;
-  for (std::size_t k = 1; k < n; ++k) b[k] = b[k - 1] + step_sigma * gaussian3(rng);
-  return b;
+/// Adds the Gauss-Markov bias instability to a bias series; sigma = 0 leaves it untouched.
+void addBiasInstability(std::vector<Eigen::Vector3d>& bias, const Eigen::Vector3d& sigma,
+                        const Eigen::Vector3d& tau_s, double dt_s, Rng& rng) {
+  if (isAllZero(sigma)) return;
+  const std::vector<Eigen::Vector3d> g = gaussMarkov(sigma, tau_s, dt_s, bias.size(), rng);
+  for (std::size_t k = 0; k < bias.size(); ++k) bias[k] += g[k];
 }
 
 void measureGyro(const TruthStream& truth, const GyroParams& p, std::uint64_t seed, double dt_s,
-                 ImuStream& out, SensorTruth* sensor_truth) {
+                 ImuStream& out, std::vector<std::uint8_t>& saturated, SensorTruth* sensor_truth) {
   Rng noise(deriveSeed(seed, Channel::kGyroNoise));
   Rng walk(deriveSeed(seed, Channel::kGyroBiasWalk));
   Rng turn_on(deriveSeed(seed, Channel::kGyroTurnOn));
+  Rng instability(deriveSeed(seed, Channel::kGyroBiasInstability));
   const Eigen::Vector3d b_0 = drawConstantBias(p.turn_on_bias, p.turn_on_bias_sigma, turn_on);
-  std::vector<Eigen::Vector3d> b_g = biasRandomWalk(b_0, p.bias_random_walk, dt_s, truth.size(), walk);
+  std::vector<Eigen::Vector3d> b_g = biasRandomWalk(
+      b_0, Eigen::Vector3d::Constant(p.bias_random_walk), dt_s, truth.size(), walk);
+  addBiasInstability(b_g, p.bias_instability, p.bias_correlation_time, dt_s, instability);
   const double sigma = whiteNoiseSigma(p.noise_density, dt_s);
   for (std::size_t k = 0; k < truth.size(); ++k) {
-    out[k].gyr_B = truth[k].omega_B + b_g[k] + sigma * gaussian3(noise);
+    Eigen::Vector3d y = applyScaleMisalignment(p.scale_misalignment, truth[k].omega_B) + b_g[k] +
+                        sigma * gaussian3(noise);
+    if (digitise(y, p.lsb, p.range)) saturated[k] |= kSaturatedGyro;
+    out[k].gyr_B = y;
   }
   if (sensor_truth) {
     sensor_truth->gyro_turn_on_bias_B = b_0;
+    sensor_truth->gyro_scale_misalignment = p.scale_misalignment;
     sensor_truth->gyro_bias_B = std::move(b_g);
   }
 }
 
 void measureAccel(const TruthStream& truth, const AccelParams& p, std::uint64_t seed, double dt_s,
-                  ImuStream& out, SensorTruth* sensor_truth) {
+                  ImuStream& out, std::vector<std::uint8_t>& saturated, SensorTruth* sensor_truth) {
   Rng noise(deriveSeed(seed, Channel::kAccelNoise));
   Rng turn_on(deriveSeed(seed, Channel::kAccelTurnOn));
+  Rng walk(deriveSeed(seed, Channel::kAccelBiasWalk));
+  Rng instability(deriveSeed(seed, Channel::kAccelBiasInstability));
   const Eigen::Vector3d b_a = drawConstantBias(p.bias, p.bias_sigma, turn_on);
+  // without a walk the bias is exactly the constant b_a (not b_a + 0 * r, which can flip a -0)
+  std::vector<Eigen::Vector3d> b =
+      isAllZero(p.bias_random_walk)
+          ? std::vector<Eigen::Vector3d>(truth.size(), b_a)
+          : biasRandomWalk(b_a, p.bias_random_walk, dt_s, truth.size(), walk);
+  addBiasInstability(b, p.bias_instability, p.bias_correlation_time, dt_s, instability);
   const double sigma = whiteNoiseSigma(p.noise_density, dt_s);
   for (std::size_t k = 0; k < truth.size(); ++k) {
-    out[k].acc_B = truth[k].f_B + b_a + sigma * gaussian3(noise);
+    Eigen::Vector3d y = applyScaleMisalignment(p.scale_misalignment, truth[k].f_B) + b[k] +
+                        sigma * gaussian3(noise);
+    if (digitise(y, p.lsb, p.range)) saturated[k] |= kSaturatedAccel;
+    out[k].acc_B = y;
   }
-  if (sensor_truth) sensor_truth->accel_bias_B = b_a;
+  if (sensor_truth) {
+    sensor_truth->accel_bias_B = b_a;
+    sensor_truth->accel_scale_misalignment = p.scale_misalignment;
+    sensor_truth->accel_bias_series_B = std::move(b);
+  }
 }
 
 void measureMag(const TruthStream& truth, const MagParams& p, std::uint64_t seed, double dt_s,
-                ImuStream& out, SensorTruth* sensor_truth) {
+                ImuStream& out, std::vector<std::uint8_t>& saturated, SensorTruth* sensor_truth) {
   Rng noise(deriveSeed(seed, Channel::kMagNoise));
   const double sigma = whiteNoiseSigma(p.noise_density, dt_s);
+  const bool misaligned = !isAllZero(p.misalignment);
+  const Eigen::Matrix3d R_mis = misalignmentRotation(p.misalignment);
   for (std::size_t k = 0; k < truth.size(); ++k) {
-    out[k].mag_B = distortField(p.soft_iron, p.hard_iron, truth[k].h_B) + sigma * gaussian3(noise);
+    const Eigen::Vector3d h_mag = misaligned ? Eigen::Vector3d(R_mis * truth[k].h_B) : truth[k].h_B;
+    Eigen::Vector3d y = distortField(p.soft_iron, p.hard_iron, h_mag) + sigma * gaussian3(noise);
+    if (digitise(y, p.lsb, p.range)) saturated[k] |= kSaturatedMag;
+    out[k].mag_B = y;
   }
   if (sensor_truth) {
     sensor_truth->soft_iron_W = p.soft_iron;
     sensor_truth->hard_iron_V_uT = p.hard_iron;
+    sensor_truth->mag_misalignment_R = R_mis;
+  }
+}
+
+std::string element(const std::string& path, const char* key, int i) {
+  return path + "." + key + "[" + std::to_string(i) + "]";
+}
+
+/// "a.b[r][c] = x: must be a finite number" for each non-finite entry; true if all are finite.
+bool checkFinite(const std::string& path, const char* key, const Eigen::Matrix3d& m,
+                 std::vector<std::string>& errors) {
+  bool finite = true;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) {
+      if (std::isfinite(m(r, c))) continue;
+      finite = false;
+      errors.push_back(element(path, key, r) + "[" + std::to_string(c) + "] = " + num(m(r, c)) +
+                       ": must be a finite number");
+    }
+  }
+  return finite;
+}
+
+/// "det = x, condition number = y" if A is not safely invertible, else empty.
+std::string invertibilityProblem(const Eigen::Matrix3d& A) {
+  const double det = A.determinant();
+  const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::Matrix3d>(A).singularValues();
+  const double cond = sv(2) > 0.0 ? sv(0) / sv(2) : std::numeric_limits<double>::infinity();
+  if (std::abs(det) >= kMinAbsDet && cond <= kMaxCondition) return {};
+  return "det = " + num(det) + ", condition number = " + num(cond);
+}
+
+std::string invertibleLimits() {
+  return "|det| >= " + num(kMinAbsDet) + " and condition number <= " + num(kMaxCondition);
+}
+
+/// I + M must be safely invertible, so that a calibration (I + M)^-1 y exists.
+void checkScaleMisalignment(const std::string& path, const Eigen::Matrix3d& M,
+                            std::vector<std::string>& errors) {
+  if (!checkFinite(path, "scale_misalignment", M, errors)) return;
+  const std::string problem = invertibilityProblem(Eigen::Matrix3d::Identity() + M);
+  if (problem.empty()) return;
+  errors.push_back(path + ".scale_misalignment = " + matrixText(M) + ": I + M has " + problem +
+                   "; I + M must be invertible with " + invertibleLimits());
+}
+
+/// tau > 0 per axis (infinity allowed); NaN is rejected too.
+void checkCorrelationTime(const std::string& path, const Eigen::Vector3d& tau_s,
+                          std::vector<std::string>& errors) {
+  for (int i = 0; i < 3; ++i) {
+    if (tau_s(i) > 0.0) continue;
+    errors.push_back(element(path, "bias_correlation_time_s", i) + " = " + num(tau_s(i)) +
+                     ": must be > 0 (s); a very large tau gives a random walk, and "
+                     "bias_instability = 0 turns the term off");
+  }
+}
+
+/// A range below one LSB would read nothing but clamped values: range >= lsb where both are on.
+/// to_yaml converts to the unit of the keys for the message.
+void checkRangeAndLsb(const std::string& path, const char* lsb_key, const char* range_key,
+                      double to_yaml, const Eigen::Vector3d& lsb, const Eigen::Vector3d& range,
+                      std::vector<std::string>& errors) {
+  for (int i = 0; i < 3; ++i) {
+    if (!(lsb(i) > 0.0) || !(range(i) > 0.0) || range(i) >= lsb(i)) continue;
+    errors.push_back(element(path, range_key, i) + " = " + num(to_yaml * range(i)) +
+                     ": must be 0 (off) or >= " + lsb_key + "[" + std::to_string(i) +
+                     "] = " + num(to_yaml * lsb(i)));
   }
 }
 
 }  // namespace
 
+void GyroParams::validate(const std::string& path, std::vector<std::string>& errors) const {
+  checkCorrelationTime(path, bias_correlation_time, errors);
+  checkScaleMisalignment(path, scale_misalignment, errors);
+  checkRangeAndLsb(path, "lsb_dps", "range_dps", kRadToDeg, lsb, range, errors);
+}
+
+void AccelParams::validate(const std::string& path, std::vector<std::string>& errors) const {
+  checkCorrelationTime(path, bias_correlation_time, errors);
+  checkScaleMisalignment(path, scale_misalignment, errors);
+  checkRangeAndLsb(path, "lsb_mps2", "range_mps2", 1.0, lsb, range, errors);
+}
+
 void MagParams::validate(const std::string& path, std::vector<std::string>& errors) const {
-  bool finite = true;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) {
-      if (std::isfinite(soft_iron(r, c))) continue;
-      finite = false;
-      errors.push_back(path + ".soft_iron[" + std::to_string(r) + "][" + std::to_string(c) +
-                       "] = " + num(soft_iron(r, c)) + ": must be a finite number");
-    }
-  }
+  const bool finite = checkFinite(path, "soft_iron", soft_iron, errors);
   for (int i = 0; i < 3; ++i) {
     if (!std::isfinite(hard_iron(i))) {
-      errors.push_back(path + ".hard_iron_uT[" + std::to_string(i) + "] = " + num(hard_iron(i)) +
+      errors.push_back(element(path, "hard_iron_uT", i) + " = " + num(hard_iron(i)) +
                        ": must be a finite number");
     }
   }
+  checkRangeAndLsb(path, "lsb_uT", "range_uT", 1.0, lsb, range, errors);
   if (!finite) return;
-  const double det = soft_iron.determinant();
-  const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::Matrix3d>(soft_iron).singularValues();
-  const double cond = sv(2) > 0.0 ? sv(0) / sv(2) : std::numeric_limits<double>::infinity();
-  if (std::abs(det) < kMinAbsDet || !(cond <= kMaxCondition)) {
-    errors.push_back(path + ".soft_iron = " + matrixText(soft_iron) + ": det = " + num(det) +
-                     ", condition number = " + num(cond) +
-                     "; must be invertible with |det| >= " + num(kMinAbsDet) +
-                     " and condition number <= " + num(kMaxCondition));
-  }
+  const std::string problem = invertibilityProblem(soft_iron);
+  if (problem.empty()) return;
+  errors.push_back(path + ".soft_iron = " + matrixText(soft_iron) + ": " + problem +
+                   "; must be invertible with " + invertibleLimits());
 }
 
 ImuStream measure(const TruthStream& truth, const SensorParams& params, std::uint64_t seed,
@@ -151,9 +236,11 @@ ImuStream measure(const TruthStream& truth, const SensorParams& params, std::uin
   const double dt_s = nominalDt(truth);
   ImuStream out(truth.size());
   for (std::size_t k = 0; k < truth.size(); ++k) out[k].t_s = truth[k].t_s;
-  measureGyro(truth, params.gyro, seed, dt_s, out, sensor_truth);
-  measureAccel(truth, params.accel, seed, dt_s, out, sensor_truth);
-  measureMag(truth, params.mag, seed, dt_s, out, sensor_truth);
+  std::vector<std::uint8_t> saturated(truth.size(), 0);
+  measureGyro(truth, params.gyro, seed, dt_s, out, saturated, sensor_truth);
+  measureAccel(truth, params.accel, seed, dt_s, out, saturated, sensor_truth);
+  measureMag(truth, params.mag, seed, dt_s, out, saturated, sensor_truth);
+  if (sensor_truth) sensor_truth->saturated = std::move(saturated);
   return out;
 }
 

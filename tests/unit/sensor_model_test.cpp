@@ -423,14 +423,25 @@ TEST(SensorParams, VisitListsTheDocumentedKeysAndDefaults) {
   p.visit(c);
   const std::vector<std::string> expected = {
       "gyro.noise_density_dps_per_rthz", "gyro.turn_on_bias_dps", "gyro.turn_on_bias_sigma_dps",
-      "gyro.bias_random_walk_dps_per_rts", "accel.noise_density_mps2_per_rthz", "accel.bias_mps2",
-      "accel.bias_sigma_mps2", "mag.soft_iron", "mag.hard_iron_uT", "mag.noise_density_uT_per_rthz"};
+      "gyro.bias_random_walk_dps_per_rts", "gyro.bias_instability_dps",
+      "gyro.bias_correlation_time_s", "gyro.scale_misalignment", "gyro.lsb_dps", "gyro.range_dps",
+      "accel.noise_density_mps2_per_rthz", "accel.bias_mps2", "accel.bias_sigma_mps2",
+      "accel.bias_random_walk_mps2_per_rts", "accel.bias_instability_mps2",
+      "accel.bias_correlation_time_s", "accel.scale_misalignment", "accel.lsb_mps2",
+      "accel.range_mps2", "mag.soft_iron", "mag.hard_iron_uT", "mag.noise_density_uT_per_rthz",
+      "mag.misalignment_deg", "mag.lsb_uT", "mag.range_uT"};
   EXPECT_EQ(c.keys, expected);
   ASSERT_EQ(c.yaml_first_value.size(), expected.size());
   EXPECT_NEAR(c.yaml_first_value[0], 0.007, 1e-15);       // 7 mdps/sqrt(Hz)
-  EXPECT_NEAR(c.yaml_first_value[4], 120e-6 * 9.80665, 1e-15);
-  EXPECT_EQ(c.yaml_first_value[7], 1.0);                  // W = I
-  EXPECT_NEAR(c.yaml_first_value[9] * std::sqrt(100.0), 0.3, 1e-15);  // 0.3 uT at 100 Hz
+  EXPECT_NEAR(c.yaml_first_value[9], 120e-6 * 9.80665, 1e-15);
+  EXPECT_EQ(c.yaml_first_value[18], 1.0);                 // W = I
+  EXPECT_NEAR(c.yaml_first_value[20] * std::sqrt(100.0), 0.3, 1e-15);  // 0.3 uT at 100 Hz
+  // every term added after white noise and the biases is off by default
+  for (const std::size_t i : {4u, 6u, 7u, 8u, 12u, 13u, 15u, 16u, 17u, 21u, 22u, 23u}) {
+    EXPECT_EQ(c.yaml_first_value[i], 0.0) << expected[i];
+  }
+  EXPECT_EQ(c.yaml_first_value[5], 100.0);  // tau (s), used only once bias_instability > 0
+  EXPECT_EQ(c.yaml_first_value[14], 100.0);
 }
 
 }  // namespace

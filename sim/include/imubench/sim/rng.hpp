@@ -32,6 +32,9 @@ enum class Channel : std::uint64_t {
   kAccelNoise,      ///< accelerometer white noise, 3 draws per sample
   kAccelTurnOn,     ///< random part of the accelerometer bias, 3 draws per run
   kMagNoise,        ///< magnetometer white noise, 3 draws per sample
+  kGyroBiasInstability,   ///< gyro Gauss-Markov bias: 3 draws for b_0, then 3 per sample
+  kAccelBiasInstability,  ///< accelerometer Gauss-Markov bias: 3 draws for b_0, then 3 per sample
+  kAccelBiasWalk,         ///< accelerometer bias random-walk increments, 3 draws per sample
 };
 
 /// Seed of the stream of `channel` in a run seeded with `scenario_seed`.

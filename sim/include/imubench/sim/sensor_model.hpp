@@ -1,17 +1,26 @@
 #pragma once
 // MEMS sensor model: a pure function of (truth stream, sensor parameters, seed).
 //
-// Model, per sample k (all vectors in the sensor frame B; algorithm.md section 1):
-//   gyro   w~_k = omega_B,k + b_g,k + n_g,k                        (paper eq. 1)
+// Model, per sample k (all vectors in the sensor frame B; algorithm.md section 1; the single
+// terms are defined in sensor_error_terms.hpp):
+//   gyro   w~_k = D_g( (I + M_g) omega_B,k + b_g,k + g_g,k + n_g,k )     (paper eq. 1)
 //          b_g,0 = b_g,fixed + sigma_b0 * u_g,   u_g ~ N(0, I), once per run (turn-on bias)
 //          b_g,k = b_g,k-1 + q_rw * sqrt(dt) * r_k,  r_k ~ N(0, I)  (bias random walk)
-//   accel  a~_k = f_B,k + b_a + n_a,k,   b_a = b_a,fixed + sigma_a0 * u_a  (specific force)
-//   mag    m~_k = W h_B,k + V + n_m,k                                (paper eqs. 4-5)
+//          g_g,k  first-order Gauss-Markov bias instability (std sigma, correlation time tau)
+//   accel  a~_k = D_a( (I + M_a) f_B,k + b_a,k + g_a,k + n_a,k )        (specific force)
+//          b_a,0 = b_a,fixed + sigma_a0 * u_a, then a random walk as the gyro's
+//   mag    m~_k = D_m( W R_mis h_B,k + V + n_m,k )                       (paper eqs. 4-5)
 //   white noise n_k ~ N(0, sigma^2 I), sigma = noise_density * sqrt(1 / dt)
+//   M      scale-factor errors (diagonal), misalignment and cross-axis sensitivity (off it)
+//   R_mis  magnetometer-to-gyro misalignment, so the W an estimator sees is W R_mis
+//   D      the converter: quantised to the LSB, then clamped to +-range (saturated samples are
+//          flagged in SensorTruth::saturated)
+// Every term beyond white noise is off by default, and a term that is off is not applied at all,
+// so it leaves the bits of a run unchanged. All per-axis terms are Eigen::Vector3d (x, y, z).
 // dt is the nominal sample interval of the truth stream, (t_last - t_first) / (n - 1).
 // Every random term draws from its own stream (rng.hpp, Channel), seeded from (seed, channel),
-// so changing one parameter never changes the bits of another term. Each stream is drawn
-// whether or not its parameter is zero, so a parameter only scales its own term.
+// so changing one parameter never changes the bits of another term (whether a stream is drawn
+// at all when its term is off, as the newer terms skip it, touches no other stream).
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -23,6 +32,14 @@
 
 namespace imubench::sim {
 
+/// Limits of a safely invertible 3x3 (soft iron W, I + M): |det| >= kMinAbsDet and
+/// condition number <= kMaxCondition.
+inline constexpr double kMinAbsDet = 1e-6;
+inline constexpr double kMaxCondition = 1e6;
+
+/// Default correlation time of the Gauss-Markov bias instability (s), a typical MEMS figure.
+inline constexpr double kDefaultBiasCorrelationTime_s = 100.0;
+
 struct GyroParams {
   /// white noise density (rad/s/sqrt(Hz)); default: LPMS-B2's 7 mdps/sqrt(Hz)
   double noise_density = 7e-3 * kDegToRad;
@@ -32,6 +49,16 @@ struct GyroParams {
   double turn_on_bias_sigma = 0.0;
   /// bias random walk (rad/s/sqrt(s)): the bias increment over dt has std bias_random_walk*sqrt(dt)
   double bias_random_walk = 0.0;
+  /// stationary std of the Gauss-Markov bias instability, per axis (rad/s); 0 = off
+  Eigen::Vector3d bias_instability = Eigen::Vector3d::Zero();
+  /// correlation time tau of the bias instability, per axis (s); large tau: a random walk
+  Eigen::Vector3d bias_correlation_time = Eigen::Vector3d::Constant(kDefaultBiasCorrelationTime_s);
+  /// M of (I + M) omega: scale-factor errors on the diagonal, misalignment off it (-)
+  Eigen::Matrix3d scale_misalignment = Eigen::Matrix3d::Zero();
+  /// quantisation step per axis (rad/s); 0 = off
+  Eigen::Vector3d lsb = Eigen::Vector3d::Zero();
+  /// measuring range +-range per axis (rad/s); 0 or infinity = off
+  Eigen::Vector3d range = Eigen::Vector3d::Zero();
 
   template <class V>
   void visit(V& v) {
@@ -47,7 +74,24 @@ struct GyroParams {
     v.value({"bias_random_walk_dps_per_rts", "deg/s/sqrt(s)", kRadToDeg, Range::atLeast(0),
              "gyro bias random walk"},
             bias_random_walk);
+    v.value({"bias_instability_dps", "deg/s", kRadToDeg, Range::atLeast(0),
+             "stationary std of the Gauss-Markov bias instability, per axis; 0 = off"},
+            bias_instability);
+    v.value({"bias_correlation_time_s", "s", 1.0, Range::above(0),
+             "correlation time of the bias instability, per axis; tau >> run: a walk of sigma sqrt(2 / tau)"},
+            bias_correlation_time);
+    v.value({"scale_misalignment", "-", 1.0, Range::any(),
+             "M of (I + M) omega: scale errors on the diagonal, misalignment off it, 3x3 row-major"},
+            scale_misalignment);
+    v.value({"lsb_dps", "deg/s", kRadToDeg, Range::atLeast(0),
+             "quantisation step per axis; 0 = off"},
+            lsb);
+    v.value({"range_dps", "deg/s", kRadToDeg, Range::atLeast(0),
+             "measuring range +-range per axis, clamped and flagged beyond; 0 = off"},
+            range);
   }
+  /// tau > 0, I + M invertible, range >= lsb where both are on.
+  void validate(const std::string& path, std::vector<std::string>& errors) const;
 };
 
 struct AccelParams {
@@ -57,6 +101,18 @@ struct AccelParams {
   Eigen::Vector3d bias = Eigen::Vector3d::Zero();
   /// std of the random part of the bias, drawn once per run, per axis (m/s^2)
   double bias_sigma = 0.0;
+  /// bias random walk per axis (m/s^2/sqrt(s)): increment std bias_random_walk*sqrt(dt)
+  Eigen::Vector3d bias_random_walk = Eigen::Vector3d::Zero();
+  /// stationary std of the Gauss-Markov bias instability, per axis (m/s^2); 0 = off
+  Eigen::Vector3d bias_instability = Eigen::Vector3d::Zero();
+  /// correlation time tau of the bias instability, per axis (s)
+  Eigen::Vector3d bias_correlation_time = Eigen::Vector3d::Constant(kDefaultBiasCorrelationTime_s);
+  /// M of (I + M) f: scale-factor errors on the diagonal, misalignment off it (-)
+  Eigen::Matrix3d scale_misalignment = Eigen::Matrix3d::Zero();
+  /// quantisation step per axis (m/s^2); 0 = off
+  Eigen::Vector3d lsb = Eigen::Vector3d::Zero();
+  /// measuring range +-range per axis (m/s^2); 0 or infinity = off
+  Eigen::Vector3d range = Eigen::Vector3d::Zero();
 
   template <class V>
   void visit(V& v) {
@@ -68,7 +124,26 @@ struct AccelParams {
     v.value({"bias_sigma_mps2", "m/s^2", 1.0, Range::atLeast(0),
              "std of the random part of the accelerometer bias, drawn once per run"},
             bias_sigma);
+    v.value({"bias_random_walk_mps2_per_rts", "m/s^2/sqrt(s)", 1.0, Range::atLeast(0),
+             "accelerometer bias random walk, per axis"},
+            bias_random_walk);
+    v.value({"bias_instability_mps2", "m/s^2", 1.0, Range::atLeast(0),
+             "stationary std of the Gauss-Markov bias instability, per axis; 0 = off"},
+            bias_instability);
+    v.value({"bias_correlation_time_s", "s", 1.0, Range::above(0),
+             "correlation time of the bias instability, per axis; tau >> run: a walk of sigma sqrt(2 / tau)"},
+            bias_correlation_time);
+    v.value({"scale_misalignment", "-", 1.0, Range::any(),
+             "M of (I + M) f: scale errors on the diagonal, misalignment off it, 3x3 row-major"},
+            scale_misalignment);
+    v.value({"lsb_mps2", "m/s^2", 1.0, Range::atLeast(0), "quantisation step per axis; 0 = off"},
+            lsb);
+    v.value({"range_mps2", "m/s^2", 1.0, Range::atLeast(0),
+             "measuring range +-range per axis, clamped and flagged beyond; 0 = off"},
+            range);
   }
+  /// tau > 0, I + M invertible, range >= lsb where both are on.
+  void validate(const std::string& path, std::vector<std::string>& errors) const;
 };
 
 struct MagParams {
@@ -78,10 +153,12 @@ struct MagParams {
   Eigen::Vector3d hard_iron = Eigen::Vector3d::Zero();
   /// white noise density (uT/sqrt(Hz)); default: 0.3 uT per sample at 100 Hz
   double noise_density = 0.03;
-
-  /// limits of an invertible soft iron: |det W| >= kMinAbsDet and cond(W) <= kMaxCondition
-  static constexpr double kMinAbsDet = 1e-6;
-  static constexpr double kMaxCondition = 1e6;
+  /// magnetometer-to-gyro misalignment as a rotation vector (rad): h_mag = R_mis h_B
+  Eigen::Vector3d misalignment = Eigen::Vector3d::Zero();
+  /// quantisation step per axis (uT); 0 = off
+  Eigen::Vector3d lsb = Eigen::Vector3d::Zero();
+  /// measuring range +-range per axis (uT); 0 or infinity = off
+  Eigen::Vector3d range = Eigen::Vector3d::Zero();
 
   template <class V>
   void visit(V& v) {
@@ -93,8 +170,16 @@ struct MagParams {
     v.value({"noise_density_uT_per_rthz", "uT/sqrt(Hz)", 1.0, Range::atLeast(0),
              "magnetometer white noise density"},
             noise_density);
+    v.value({"misalignment_deg", "deg", kRadToDeg, Range::any(),
+             "magnetometer-to-gyro misalignment, a rotation vector: h_mag = R_mis h_B"},
+            misalignment);
+    v.value({"lsb_uT", "uT", 1.0, Range::atLeast(0), "quantisation step per axis; 0 = off"}, lsb);
+    v.value({"range_uT", "uT", 1.0, Range::atLeast(0),
+             "measuring range +-range per axis, clamped and flagged beyond; 0 = off"},
+            range);
   }
-  /// W must be finite and safely invertible (the correction W^-1 (m - V) must exist).
+  /// W must be finite and safely invertible (the correction W^-1 (m - V) must exist);
+  /// range >= lsb where both are on.
   void validate(const std::string& path, std::vector<std::string>& errors) const;
 };
 
@@ -109,17 +194,27 @@ struct SensorParams {
     v.group("accel", accel);
     v.group("mag", mag);
   }
-  // no validate() of its own: a reader validates each group (MagParams::validate) as it visits
-  // it, so forwarding here would report every problem twice
+  // no validate() of its own: a reader validates each group (GyroParams::validate, ...) as it
+  // visits it, so forwarding here would report every problem twice
 };
+
+/// Bits of SensorTruth::saturated: which sensor was clamped at its range in a sample.
+inline constexpr std::uint8_t kSaturatedGyro = 1u << 0;
+inline constexpr std::uint8_t kSaturatedAccel = 1u << 1;
+inline constexpr std::uint8_t kSaturatedMag = 1u << 2;
 
 /// The error terms a run actually used, for scoring calibration and bias estimates.
 struct SensorTruth {
   Eigen::Vector3d gyro_turn_on_bias_B = Eigen::Vector3d::Zero();  ///< b_g,0 (rad/s)
-  Eigen::Vector3d accel_bias_B = Eigen::Vector3d::Zero();         ///< b_a (m/s^2)
+  Eigen::Vector3d accel_bias_B = Eigen::Vector3d::Zero();         ///< b_a,0, the turn-on part (m/s^2)
   Eigen::Matrix3d soft_iron_W = Eigen::Matrix3d::Identity();      ///< W (-)
   Eigen::Vector3d hard_iron_V_uT = Eigen::Vector3d::Zero();       ///< V (uT)
-  std::vector<Eigen::Vector3d> gyro_bias_B;  ///< total gyro bias b_g,k at each sample (rad/s)
+  Eigen::Matrix3d mag_misalignment_R = Eigen::Matrix3d::Identity();       ///< R_mis (-)
+  Eigen::Matrix3d gyro_scale_misalignment = Eigen::Matrix3d::Zero();      ///< M_g (-)
+  Eigen::Matrix3d accel_scale_misalignment = Eigen::Matrix3d::Zero();     ///< M_a (-)
+  std::vector<Eigen::Vector3d> gyro_bias_B;  ///< total gyro bias b_g,k + g_g,k at each sample (rad/s)
+  std::vector<Eigen::Vector3d> accel_bias_series_B;  ///< total accel bias b_a,k + g_a,k (m/s^2)
+  std::vector<std::uint8_t> saturated;  ///< per sample: kSaturatedGyro | kSaturatedAccel | kSaturatedMag
 };
 
 /// Simulated sensor readings of `truth`. Same inputs and seed give the same bits.
