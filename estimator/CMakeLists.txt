@@ -11,3 +11,4 @@ target_include_directories(imubench_estimator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(imubench_estimator PUBLIC imubench_core)
 include(${CMAKE_CURRENT_SOURCE_DIR}/calibration.cmake)  # bias tracker, magnetometer EKF, gate
 include(${CMAKE_CURRENT_SOURCE_DIR}/filters.cmake)      # complementary, Mahony, Madgwick, paper, registry
+include(${CMAKE_CURRENT_SOURCE_DIR}/magfit.cmake)       # ellipsoid-fit baseline (Ceres)
