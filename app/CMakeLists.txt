@@ -29,6 +29,7 @@ add_library(imubench_app STATIC
   src/scenario.cpp
   src/summary.cpp
   src/run.cpp
+  src/allan_command.cpp
   src/cli.cpp)
 target_include_directories(imubench_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(imubench_app PUBLIC

@@ -4,7 +4,8 @@ add_library(imubench_metrics
   src/attitude_error.cpp
   src/stop_deviation.cpp
   src/statistics.cpp
-  src/score.cpp)
+  src/score.cpp
+  src/allan.cpp)
 add_library(imubench::metrics ALIAS imubench_metrics)
 target_include_directories(imubench_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(imubench_metrics PUBLIC imubench_core)
@@ -12,7 +13,8 @@ target_link_libraries(imubench_metrics PUBLIC imubench_core)
 # imubench::report: PNG figures. The only user of OpenCV, kept out of its public headers.
 add_library(imubench_report
   src/plot.cpp
-  src/figures.cpp)
+  src/figures.cpp
+  src/allan_figure.cpp)
 add_library(imubench::report ALIAS imubench_report)
 target_link_libraries(imubench_report
   PUBLIC imubench_metrics

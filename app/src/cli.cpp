@@ -5,6 +5,7 @@
 #include <optional>
 #include <ostream>
 
+#include "imubench/app/allan_command.hpp"
 #include "imubench/app/errors.hpp"
 #include "imubench/app/run.hpp"
 #include "imubench/app/scenario.hpp"
@@ -20,6 +21,7 @@ constexpr const char* kMainUsage =
     "commands:\n"
     "  run SCENARIO.yaml   simulate, estimate, score; write a run folder (imubench run --help)\n"
     "  params              print every scenario parameter: key, unit, default, range, meaning\n"
+    "  allan INPUT.csv     Allan deviation and noise read-offs of an IMU stream (imubench allan --help)\n"
     "\n"
     "options:\n"
     "  -h, --help          this text\n"
@@ -138,6 +140,7 @@ int runCli(const std::vector<std::string>& args, std::ostream& out, std::ostream
     }
     if (command == "run") return runCommand(args, out);
     if (command == "params") return paramsCommand(args, out);
+    if (command == "allan") return allanCommand(args, out);
     throw UsageError{(command[0] == '-' ? "unknown option " : "unknown command ") + command, kMainUsage};
   } catch (const UsageError& e) {
     err << "imubench: " << e.message << "\n\n" << e.usage;

@@ -83,6 +83,64 @@ std::string tickLabel(double v, double step) {
   return buf;
 }
 
+/// One tick of an axis: its position in plotted units and its label.
+struct Tick {
+  double at = 0.0;
+  std::string label;
+};
+
+/// The value of a log axis position, e.g. "0.01" or "1e+06".
+std::string logTickLabel(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", std::pow(10.0, v));
+  return buf;
+}
+
+/// About `target` ticks over r. A log axis (r in decades) is ticked at whole decades, or at
+/// 1, 2 and 5 times them when fewer than two decades are in range.
+std::vector<Tick> axisTicks(const Interval& r, int target, bool log) {
+  std::vector<Tick> out;
+  if (!log) {
+    const double step = niceStep(r.hi - r.lo, target);
+    for (double v : ticks(r, step)) out.push_back({v, tickLabel(v, step)});
+    return out;
+  }
+  for (double v : ticks(r, std::max(1.0, std::round(niceStep(r.hi - r.lo, target))))) out.push_back({v, logTickLabel(v)});
+  if (out.size() >= 2) return out;
+  out.clear();
+  for (double decade = std::floor(r.lo); decade <= r.hi; decade += 1.0)
+    for (double mantissa : {1.0, 2.0, 5.0}) {
+      const double v = decade + std::log10(mantissa);
+      if (v >= r.lo - 1e-9 && v <= r.hi + 1e-9) out.push_back({v, logTickLabel(v)});
+    }
+  return out;
+}
+
+/// The figure in plotted units: log10 of the data (and of fixed ranges) on log axes.
+Figure plottedUnits(Figure f) {
+  auto toLog = [](std::vector<double>& v) {
+    for (double& x : v) x = std::log10(x);  // x <= 0 gives -inf or NaN: a break in the line
+  };
+  auto toLogOptional = [](std::optional<double>& v) {
+    if (v) v = std::log10(*v);
+  };
+  if (f.x_log) {
+    toLogOptional(f.x_min);
+    toLogOptional(f.x_max);
+  }
+  for (Panel& p : f.panels) {
+    if (p.y_log) {
+      toLogOptional(p.y_min);
+      toLogOptional(p.y_max);
+    }
+    for (Series& s : p.series) {
+      if (f.x_log) toLog(s.x);
+      if (p.y_log) toLog(s.y);
+    }
+  }
+  return f;
+}
+
 cv::Size textSize(const std::string& s, double scale, int thickness = 1) {
   int baseline = 0;
   return cv::getTextSize(s, kFont, scale, thickness, &baseline);
@@ -172,10 +230,10 @@ void drawLegend(cv::Mat& img, const Panel& p, cv::Point top_left) {
   }
 }
 
-/// The y range of a panel and its tick step.
+/// The y range of a panel and its ticks.
 struct YAxis {
   Interval range;
-  double step = 1.0;
+  std::vector<Tick> ticks;
 };
 
 YAxis yAxis(const Panel& p) {
@@ -186,14 +244,14 @@ YAxis yAxis(const Panel& p) {
   if (p.y_min) yr.lo = *p.y_min;
   if (p.y_max) yr.hi = *p.y_max;
   if (!(yr.hi > yr.lo)) yr = widened({yr.lo, yr.lo}, 0.0);
-  return {yr, niceStep(yr.hi - yr.lo, 6)};
+  return {yr, axisTicks(yr, 6, p.y_log)};
 }
 
 /// Left margin: the widest y tick label plus room for the vertical axis label.
 int leftMargin(const std::vector<YAxis>& axes) {
   int widest = 0;
   for (const YAxis& a : axes)
-    for (double v : ticks(a.range, a.step)) widest = std::max(widest, textSize(tickLabel(v, a.step), kTickScale).width);
+    for (const Tick& t : a.ticks) widest = std::max(widest, textSize(t.label, kTickScale).width);
   return std::max(kMinLeftMargin, widest + 9 + kYLabelBand);
 }
 
@@ -206,22 +264,19 @@ void drawPanel(cv::Mat& img, const Figure& f, const Panel& p, const Interval& xr
   const Mapping map{xr, yr, area};
 
   // grid, ticks and numbers
-  const double x_step = niceStep(xr.hi - xr.lo, 10), y_step = y_axis.step;
-  for (double v : ticks(xr, x_step)) {
-    const int px = area.x + cvRound(map.toPixel(v, 0.0).x);
+  for (const Tick& t : axisTicks(xr, 10, f.x_log)) {
+    const int px = area.x + cvRound(map.toPixel(t.at, 0.0).x);
     cv::line(img, {px, area.y}, {px, area.y + area.height - 1}, kGrid, 1, cv::LINE_8);
     cv::line(img, {px, area.y + area.height}, {px, area.y + area.height + 5}, kBlack, 1, cv::LINE_8);
-    const std::string label = tickLabel(v, x_step);
-    const cv::Size sz = textSize(label, kTickScale);
-    text(img, label, {px - sz.width / 2, area.y + area.height + 9 + sz.height}, kTickScale);
+    const cv::Size sz = textSize(t.label, kTickScale);
+    text(img, t.label, {px - sz.width / 2, area.y + area.height + 9 + sz.height}, kTickScale);
   }
-  for (double v : ticks(yr, y_step)) {
-    const int py = area.y + cvRound(map.toPixel(0.0, v).y);
+  for (const Tick& t : y_axis.ticks) {
+    const int py = area.y + cvRound(map.toPixel(0.0, t.at).y);
     cv::line(img, {area.x, py}, {area.x + area.width - 1, py}, kGrid, 1, cv::LINE_8);
     cv::line(img, {area.x - 5, py}, {area.x - 1, py}, kBlack, 1, cv::LINE_8);
-    const std::string label = tickLabel(v, y_step);
-    const cv::Size sz = textSize(label, kTickScale);
-    text(img, label, {area.x - 9 - sz.width, py + sz.height / 2}, kTickScale);
+    const cv::Size sz = textSize(t.label, kTickScale);
+    text(img, t.label, {area.x - 9 - sz.width, py + sz.height / 2}, kTickScale);
   }
 
   cv::Mat area_img = img(area);
@@ -347,7 +402,7 @@ bool writePlotPng(const Figure& figure, const std::string& path, std::string* er
 
   std::vector<std::uint8_t> png;
   try {
-    if (!cv::imencode(".png", render(figure), png)) return fail(error, "plot '" + path + "': PNG encoding failed");
+    if (!cv::imencode(".png", render(plottedUnits(figure)), png)) return fail(error, "plot '" + path + "': PNG encoding failed");
   } catch (const std::exception& e) {
     return fail(error, "plot '" + path + "': drawing failed: " + e.what());
   }

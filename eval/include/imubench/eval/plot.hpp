@@ -3,7 +3,8 @@
 // each with ticks, numbers, axis labels, grid and a legend to its right. OpenCV draws it
 // (Hershey fonts, anti-aliased lines) but stays out of this header. Text must be ASCII
 // ("deg", "uT"). Long series are reduced to min/max per pixel column so spikes stay visible;
-// a non-finite sample breaks the line.
+// a non-finite sample breaks the line. Either axis may be logarithmic: it plots log10 of the
+// data, labelled with the data values at decades, and a non-positive value breaks the line.
 
 #include <cstdint>
 #include <optional>
@@ -36,7 +37,8 @@ struct Panel {
   std::string y_label;        ///< quantity and unit, e.g. "yaw (deg)"
   std::vector<Series> series;
   std::optional<double> y_min, y_max;  ///< fixed y range; default: the data range plus 5 %
-  double min_y_span = 0.0;    ///< the automatic y range spans at least this (y units), so noise is not blown up
+  double min_y_span = 0.0;    ///< the automatic y range spans at least this (y units; decades if y_log), so noise is not blown up
+  bool y_log = false;         ///< logarithmic y axis
 };
 
 struct Figure {
@@ -44,6 +46,7 @@ struct Figure {
   std::string x_label;        ///< shared x axis, quantity and unit, e.g. "time (s)"
   std::vector<Panel> panels;  ///< stacked top to bottom
   std::optional<double> x_min, x_max;  ///< fixed x range; default: the data range
+  bool x_log = false;         ///< logarithmic x axis
   int width_px = 1200;        ///< image width (px)
   int panel_height_px = 340;  ///< height of each panel including its tick labels (px)
 };
