@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <sstream>
 
 namespace imubench::sim {
 namespace {
@@ -21,7 +22,12 @@ Phase phaseOf(const BasicPhase& spec) {
                                [](const HandheldShakePhase&) { return Phase::kHandheld; },
                                [](const PlacePhase&) { return Phase::kPlace; },
                                [](const DeskRotationPhase&) { return Phase::kDeskRotation; },
-                               [](const PausePhase&) { return Phase::kPause; }},
+                               [](const PausePhase&) { return Phase::kPause; },
+                               [](const TurntablePhase&) { return Phase::kTurntable; },
+                               [](const FreeAccelerationPhase&) { return Phase::kFreeAcceleration; },
+                               [](const DeskTranslationPhase&) { return Phase::kFreeAcceleration; },
+                               [](const TiltPhase&) { return Phase::kTilt; },
+                               [](const Figure8Phase&) { return Phase::kFigure8; }},
                     spec);
 }
 
@@ -90,6 +96,61 @@ Scalar2 warpedTime(double t, double duration, double ramp) {
   return {t - 0.5 * ramp, 1.0, 0.0};
 }
 
+// Window of the phases that return to their start: quintic rise over the ramp, 1, quintic fall.
+Scalar2 window(double t, double duration, double ramp) {
+  if (t < ramp) {
+    const Scalar2 q = quintic(t / ramp);
+    return {q.x, q.dx / ramp, q.ddx / (ramp * ramp)};
+  }
+  if (t > duration - ramp) {
+    const Scalar2 q = quintic((duration - t) / ramp);
+    return {q.x, -q.dx / ramp, q.ddx / (ramp * ramp)};
+  }
+  return {1.0, 0.0, 0.0};
+}
+
+Scalar2 product(const Scalar2& a, const Scalar2& b) {
+  return {a.x * b.x, a.dx * b.x + a.x * b.dx, a.ddx * b.x + 2.0 * a.dx * b.dx + a.x * b.ddx};
+}
+
+Scalar2 scaled(double c, const Scalar2& a) { return {c * a.x, c * a.dx, c * a.ddx}; }
+
+// sin(w t + phi) and its derivatives
+Scalar2 sine(double omega, double t, double phi = 0.0) {
+  const double s = std::sin(omega * t + phi), c = std::cos(omega * t + phi);
+  return {s, omega * c, -omega * omega * s};
+}
+
+// Lowest frequency of a free acceleration, as a fraction of its bandwidth.
+constexpr double kFreeAccelerationLowFraction = 0.5;
+// Sinusoids per axis of the seeded motions (Trajectory::Sinusoids::kCount).
+constexpr int kSinusoidCount = 4;
+
+// Acceleration amplitude of each sinusoid: RMS accel_rms over three axes of kSinusoidCount each.
+double freeAccelerationAmplitude(const FreeAccelerationPhase& p) {
+  return p.accel_rms_mps2 / std::sqrt(3.0) * std::sqrt(2.0 / kSinusoidCount);
+}
+
+// Bound on |g| per axis of a free acceleration (amplitudes a_k / w_k^2, each counted twice for
+// the sin(phi_k) offset, all at the lowest frequency). Before the exact-RMS scaling of
+// normalizeFreeAcceleration; the spread of the frequencies leaves it a margin of about 1.5.
+double freeAccelerationExcursionBound_m(const FreeAccelerationPhase& p) {
+  const double omega_low = 2.0 * kPi * p.bandwidth_hz * kFreeAccelerationLowFraction;
+  return 2.0 * kSinusoidCount * freeAccelerationAmplitude(p) / (omega_low * omega_low);
+}
+
+// integral of cos(omega t + phi) over [t0, t1]
+double integralOfCos(double omega, double phi, double t0, double t1) {
+  if (std::abs(omega) < 1e-12) return (t1 - t0) * std::cos(phi);
+  return (std::sin(omega * t1 + phi) - std::sin(omega * t0 + phi)) / omega;
+}
+
+void addTranslation(ReferenceState& out, const Eigen::Vector3d& direction_W, const Scalar2& x) {
+  out.p_W += x.x * direction_W;
+  out.v_W += x.dx * direction_W;
+  out.a_W += x.ddx * direction_W;
+}
+
 /// Orientation with its body rate and body angular acceleration.
 struct Attitude {
   Eigen::Quaterniond q_WB = Eigen::Quaterniond::Identity();
@@ -124,6 +185,35 @@ Scalar2 sumOfSinusoids(const Coeffs& c, const Scalar2& u) {
   return {g, dg * u.dx, ddg * u.dx * u.dx + dg * u.ddx};
 }
 
+std::string number(double x) {
+  std::ostringstream out;
+  out << x;
+  return out.str();
+}
+
+// rules within one phase that its fields' ranges cannot express
+void validatePhase(const BasicPhase& phase, const std::string& path, std::vector<std::string>& errors) {
+  auto periodFits = [&](double period_s, double duration_s) {
+    if (period_s > 0.5 * duration_s) {
+      errors.push_back(path + ".period_s = " + number(period_s) + ": must be <= duration_s / 2 = " +
+                       number(0.5 * duration_s) + " s (the period is also the ease-in and ease-out time)");
+    }
+  };
+  if (const auto* accel = std::get_if<FreeAccelerationPhase>(&phase)) {
+    const double bound_m = freeAccelerationExcursionBound_m(*accel);
+    if (bound_m > accel->lift_height_m) {
+      errors.push_back(path + ".accel_rms_mps2 = " + number(accel->accel_rms_mps2) + " at bandwidth_hz = " +
+                       number(accel->bandwidth_hz) + " can move the module " + number(bound_m) +
+                       " m up or down, more than lift_height_m = " + number(accel->lift_height_m) +
+                       " (raise the lift or the bandwidth, or lower the RMS)");
+    }
+  } else if (const auto* slide = std::get_if<DeskTranslationPhase>(&phase)) {
+    periodFits(slide->period_s, slide->duration_s);
+  } else if (const auto* tilt = std::get_if<TiltPhase>(&phase)) {
+    periodFits(tilt->period_s, tilt->duration_s);
+  }
+}
+
 }  // namespace
 
 void MotionScript::validate(const std::string& path, std::vector<std::string>& errors) const {
@@ -133,13 +223,18 @@ void MotionScript::validate(const std::string& path, std::vector<std::string>& e
     const std::string step_path = path + ".steps[" + std::to_string(i) + "]";
     if (const auto* block = std::get_if<RepeatBlock>(&steps[i])) {
       if (block->phases.empty()) errors.push_back(step_path + ".phases: must list at least one phase");
+      for (std::size_t k = 0; k < block->phases.size(); ++k) {
+        validatePhase(block->phases[k], step_path + ".phases[" + std::to_string(k) + "]", errors);
+      }
       if (block->until_s < t - kTimeTolerance_s) {
         errors.push_back(step_path + ".until_s = " + std::to_string(block->until_s) +
                          ": must be >= " + std::to_string(t) + " s, where the block starts");
       }
       t = std::max(t, block->until_s);
     } else {
-      t += durationOf(*asBasicPhase(steps[i]));
+      const BasicPhase phase = *asBasicPhase(steps[i]);
+      validatePhase(phase, step_path, errors);
+      t += durationOf(phase);
     }
   }
 }
@@ -203,38 +298,79 @@ int totalTurns(const MotionScript& script) {
 
 Trajectory::Trajectory(const MotionScript& script, std::uint64_t seed, const Eigen::Vector3d& p_desk_W)
     : segments_(expandTimeline(script)), p_desk_W_(p_desk_W) {
+  static_assert(Sinusoids::kCount == kSinusoidCount);
   ReferenceState start;
   start.p_W = p_desk_W;
   data_.resize(segments_.size());
   for (std::size_t i = 0; i < segments_.size(); ++i) {
     data_[i].start = start;
+    SplitMix64 rng = segmentStream(seed, i);
+    // sinusoid k at frequency fraction(k, uniform) x bandwidth; its amplitude is `amplitude`
+    // divided by omega^order (order 1: amplitude of the rate, order 2: of the acceleration)
+    auto draw = [&rng](Sinusoids& s, double amplitude, int order, double bandwidth_hz, auto fraction) {
+      for (int k = 0; k < Sinusoids::kCount; ++k) {
+        s.omega_rad_s[k] = 2.0 * kPi * bandwidth_hz * fraction(k, rng.uniform());
+        s.phase_rad[k] = 2.0 * kPi * rng.uniform();
+        s.amplitude[k] = amplitude / std::pow(s.omega_rad_s[k], order);
+      }
+    };
+    const auto shake_band = [](int, double u) { return 0.1 + 0.9 * u; };  // [0.1, 1]
+    // free acceleration: the central half of k-th of kCount equal slices of [low, 1], so no two
+    // frequencies of an axis nearly coincide (no slow beats in the RMS)
+    const auto stratified_band = [](int k, double u) {
+      constexpr double kLow = kFreeAccelerationLowFraction;
+      return kLow + (1.0 - kLow) * (k + 0.25 + 0.5 * u) / Sinusoids::kCount;
+    };
     if (const auto* shake = std::get_if<HandheldShakePhase>(&segments_[i].spec)) {
-      SplitMix64 rng = segmentStream(seed, i);
       // each angle gets a third of the rate variance: two thirds of that as a drift of random
       // sign (large excursions, through full turns), one third spread equally over the
       // sinusoids (angle amplitude = rate amplitude / frequency)
       const double rate_rms_per_angle = shake->rotation_rate_rms / std::sqrt(3.0);
       const double rate_amplitude = rate_rms_per_angle * std::sqrt(2.0 / (3.0 * Sinusoids::kCount));
       const double wobble_amplitude = shake->translation_rms_m * std::sqrt(2.0 / Sinusoids::kCount);
-      auto draw = [&](Sinusoids& s, double amplitude, bool per_rate) {
-        for (int k = 0; k < Sinusoids::kCount; ++k) {
-          // frequencies in [0.1, 1] bandwidth
-          s.omega_rad_s[k] = 2.0 * kPi * shake->bandwidth_hz * (0.1 + 0.9 * rng.uniform());
-          s.phase_rad[k] = 2.0 * kPi * rng.uniform();
-          s.amplitude[k] = per_rate ? amplitude / s.omega_rad_s[k] : amplitude;
-        }
-      };
       for (auto& angle : data_[i].angle) {
-        draw(angle, rate_amplitude, true);
+        draw(angle, rate_amplitude, 1, shake->bandwidth_hz, shake_band);
         angle.drift = (rng.uniform() < 0.5 ? -1.0 : 1.0) * rate_rms_per_angle * std::sqrt(2.0 / 3.0);
       }
-      for (auto& axis : data_[i].wobble) draw(axis, wobble_amplitude, false);
+      for (auto& axis : data_[i].wobble) draw(axis, wobble_amplitude, 0, shake->bandwidth_hz, shake_band);
+    } else if (const auto* accel = std::get_if<FreeAccelerationPhase>(&segments_[i].spec)) {
+      const double rate_amplitude = accel->rotation_rms / std::sqrt(3.0) * std::sqrt(2.0 / Sinusoids::kCount);
+      for (auto& axis : data_[i].wobble) {
+        draw(axis, freeAccelerationAmplitude(*accel), 2, accel->bandwidth_hz, stratified_band);
+      }
+      for (auto& angle : data_[i].angle) draw(angle, rate_amplitude, 1, accel->bandwidth_hz, stratified_band);
+      normalizeFreeAcceleration(data_[i], *accel, segments_[i].t_end_s - segments_[i].t_start_s);
     }
     // the next segment starts at rest where this one ends
     const ReferenceState end = evaluate(i, segments_[i].t_end_s - segments_[i].t_start_s);
     start = ReferenceState{};
     start.p_W = end.p_W;
     start.q_WB = end.q_WB.normalized();
+  }
+}
+
+void Trajectory::normalizeFreeAcceleration(Segment& data, const FreeAccelerationPhase& accel, double duration_s) {
+  // scale the three axes together so that the mean of |a|^2 between the ramps is accel_rms^2
+  // exactly; a_k(t) = A_k w_k^2 sin(w_k t + phi_k), and sin x sin y = (cos(x - y) - cos(x + y)) / 2
+  const double t0 = std::min(accel.ramp_s, 0.5 * duration_s), t1 = duration_s - t0;
+  if (t1 - t0 <= kTimeTolerance_s) return;
+  double mean_square = 0.0;
+  for (const Sinusoids& axis : data.wobble) {
+    for (int k = 0; k < Sinusoids::kCount; ++k) {
+      for (int l = 0; l < Sinusoids::kCount; ++l) {
+        const double b = axis.amplitude[k] * axis.amplitude[l] * std::pow(axis.omega_rad_s[k] * axis.omega_rad_s[l], 2);
+        const double difference = integralOfCos(axis.omega_rad_s[k] - axis.omega_rad_s[l],
+                                                axis.phase_rad[k] - axis.phase_rad[l], t0, t1);
+        const double sum = integralOfCos(axis.omega_rad_s[k] + axis.omega_rad_s[l],
+                                         axis.phase_rad[k] + axis.phase_rad[l], t0, t1);
+        mean_square += 0.5 * b * (difference - sum) / (t1 - t0);
+      }
+    }
+  }
+  if (!(mean_square > 0.0)) return;  // accel_rms = 0: nothing to scale
+  const double scale = accel.accel_rms_mps2 / std::sqrt(mean_square);
+  for (Sinusoids& axis : data.wobble) {
+    for (double& a : axis.amplitude) a *= scale;
   }
 }
 
@@ -313,6 +449,51 @@ ReferenceState Trajectory::evaluate(std::size_t index, double t) const {
     const Eigen::Vector3d axis_B = data.start.q_WB.conjugate() * Eigen::Vector3d::UnitZ();
     setAttitude(rotateAbout(attitude, axis_B,
                             {total * s.x, total * s.dx / duration, total * s.ddx / (duration * duration)}));
+  } else if (const auto* table = std::get_if<TurntablePhase>(&segment.spec)) {
+    const Scalar2 u = warpedTime(t, duration, std::min(table->ramp_s, 0.5 * duration));
+    const Eigen::Vector3d axis_B = data.start.q_WB.conjugate() * Eigen::Vector3d::UnitZ();
+    setAttitude(rotateAbout(attitude, axis_B, scaled(table->rate, u)));
+  } else if (const auto* accel = std::get_if<FreeAccelerationPhase>(&segment.spec)) {
+    const Scalar2 w = window(t, duration, std::min(accel->ramp_s, 0.5 * duration));
+    const Scalar2 time{t, 1.0, 0.0};
+    const Eigen::Vector3d axes_B[3] = {Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY(),
+                                       Eigen::Vector3d::UnitX()};
+    for (int k = 0; k < 3; ++k) {
+      attitude = rotateAbout(attitude, axes_B[k], product(w, sumOfSinusoids(data.angle[k], time)));
+      addTranslation(out, Eigen::Vector3d::Unit(k), product(w, sumOfSinusoids(data.wobble[k], time)));
+    }
+    setAttitude(attitude);
+    addTranslation(out, Eigen::Vector3d::UnitZ(), scaled(accel->lift_height_m, w));
+  } else if (const auto* slide = std::get_if<DeskTranslationPhase>(&segment.spec)) {
+    const Scalar2 w = window(t, duration, slide->period_s);
+    const Eigen::Vector3d direction_W(std::cos(slide->direction), std::sin(slide->direction), 0.0);
+    addTranslation(out, direction_W, scaled(slide->amplitude_m, product(w, sine(2.0 * kPi / slide->period_s, t))));
+  } else if (const auto* tilt = std::get_if<TiltPhase>(&segment.spec)) {
+    const Scalar2 w = window(t, duration, tilt->period_s);
+    const double omega = 2.0 * kPi / tilt->period_s;
+    attitude = rotateAbout(attitude, Eigen::Vector3d::UnitY(),
+                           scaled(tilt->max_tilt, product(w, sine(omega, t, 0.5 * kPi))));
+    setAttitude(rotateAbout(attitude, Eigen::Vector3d::UnitX(), scaled(tilt->max_tilt, product(w, sine(omega, t)))));
+  } else if (const auto* eight = std::get_if<Figure8Phase>(&segment.spec)) {
+    const double ramp = std::min(eight->ramp_s, 0.5 * duration);
+    const Scalar2 w = window(t, duration, ramp);
+    const double omega = 2.0 * kPi / eight->period_s;
+    // half a turn of yaw per figure, at rest at both ends through the warped time
+    attitude = rotateAbout(attitude, Eigen::Vector3d::UnitZ(),
+                           scaled(0.5 * omega, warpedTime(t, duration, ramp)));
+    attitude = rotateAbout(attitude, Eigen::Vector3d::UnitY(), scaled(kPi / 3.0, product(w, sine(2.0 * omega, t))));
+    setAttitude(rotateAbout(attitude, Eigen::Vector3d::UnitX(), scaled(0.5 * kPi, product(w, sine(omega, t)))));
+    addTranslation(out, Eigen::Vector3d::UnitX(), scaled(eight->size_m, product(w, sine(omega, t))));
+    Scalar2 height = scaled(0.5 * eight->size_m, sine(2.0 * omega, t));
+    height.x += eight->lift_height_m;
+    addTranslation(out, Eigen::Vector3d::UnitZ(), product(w, height));
+  }
+  const Vibration& vibration = std::visit([](const auto& p) -> const Vibration& { return p.vibration; }, segment.spec);
+  if (vibration.accel_amplitude_mps2 > 0.0) {
+    const double omega = 2.0 * kPi * vibration.frequency_hz;
+    const Scalar2 w = window(t, duration, std::min(vibration.ramp_s, 0.5 * duration));
+    addTranslation(out, Eigen::Vector3d::Unit(static_cast<Eigen::Index>(vibration.axis)),
+                   scaled(vibration.accel_amplitude_mps2 / (omega * omega), product(w, sine(omega, t))));
   }
   return out;
 }

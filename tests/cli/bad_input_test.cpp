@@ -137,7 +137,8 @@ TEST_F(BadInput, UnknownMotionPhaseType) {
   const std::string text = replaced(kShortScenario, "{type: rest, duration_s: 2}", "{type: sleep, duration_s: 2}");
   const std::string err = runExpectingBadInput(text);
   EXPECT_NE(err.find(at(text, "type: sleep") + "12: motion[0].type = sleep: must be one of: rest, handheld_shake, "
-                     "place, desk_rotation, pause, repeat"),
+                     "place, desk_rotation, pause, turntable, free_acceleration, desk_translation, tilt, "
+                     "figure8, repeat"),
             std::string::npos)
       << err;
 }

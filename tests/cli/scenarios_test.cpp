@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "imubench/app/scenario.hpp"
@@ -32,6 +33,22 @@ TEST(Scenarios, PaperSixAxisIsTable2) {
   const Scenario s = loadScenario(kScenarios / "paper_desk_rotation_6axis.yaml");
   EXPECT_DOUBLE_EQ(sim::totalDuration(s.motion), 615.0);
   EXPECT_EQ(sim::totalTurns(s.motion), 105);
+}
+
+TEST(Scenarios, TurntableAndFreeAccelerationParseWithTheirLabelledPhases) {
+  const Scenario turntable = loadScenario(kScenarios / "turntable.yaml");
+  EXPECT_DOUBLE_EQ(sim::totalDuration(turntable.motion), 93.0);
+  const auto spin = sim::expandTimeline(turntable.motion).at(4);
+  EXPECT_EQ(spin.phase, Phase::kTurntable);
+  EXPECT_DOUBLE_EQ(std::get<sim::TurntablePhase>(spin.spec).rate, 30.0 * kDegToRad);
+  EXPECT_EQ(turntable.estimators.at(1).name, "paper_guard");
+
+  const Scenario accel = loadScenario(kScenarios / "free_acceleration.yaml");
+  EXPECT_DOUBLE_EQ(sim::totalDuration(accel.motion), 143.0);
+  int shaking = 0;
+  for (const auto& segment : sim::expandTimeline(accel.motion)) shaking += segment.phase == Phase::kFreeAcceleration;
+  EXPECT_EQ(shaking, 6);
+  EXPECT_EQ(accel.estimators.at(1).name, "paper_no_xi_a");
 }
 
 TEST(Scenarios, ReadmeListsEveryParameter) {

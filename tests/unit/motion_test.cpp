@@ -2,6 +2,7 @@
 // desk rotation's sense and net turn, the smoothness of the reference, and the seeded shake.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <variant>
 
@@ -151,13 +152,7 @@ TEST(MotionTrajectory, PlaceEndsFlatOnTheDeskAtTheReferenceYaw) {
 // Over the whole timeline: every quantity moves by no more than (bound of its derivative) x h
 // between samples h apart (no jumps), the analytic rates match finite differences, and every
 // phase joins at rest (zero velocity and acceleration on both sides: C2 at the joins).
-TEST(MotionTrajectory, ReferenceIsSmoothAndItsDerivativesAreConsistent) {
-  MotionScript script;
-  RepeatBlock block;
-  block.phases = {DeskRotationPhase{}, PausePhase{2.0}};
-  block.until_s = 40.0;
-  script.steps = {RestPhase{1.0}, HandheldShakePhase{}, PlacePhase{}, PausePhase{1.0}, block};
-  const Trajectory trajectory(script, 11, kDesk_W);
+void expectSmoothAndJoinedAtRest(const Trajectory& trajectory) {
   const double h = 2.5e-4, d = 1e-6;
   double max_rate_error = 0.0, max_acc_error = 0.0;
   for (double t = d; t < trajectory.duration() - h; t += h) {
@@ -183,6 +178,15 @@ TEST(MotionTrajectory, ReferenceIsSmoothAndItsDerivativesAreConsistent) {
       EXPECT_LT(s.omega_B.norm() + s.alpha_B.norm() + s.v_W.norm() + s.a_W.norm(), 1e-6) << "t = " << t;
     }
   }
+}
+
+TEST(MotionTrajectory, ReferenceIsSmoothAndItsDerivativesAreConsistent) {
+  MotionScript script;
+  RepeatBlock block;
+  block.phases = {DeskRotationPhase{}, PausePhase{2.0}};
+  block.until_s = 40.0;
+  script.steps = {RestPhase{1.0}, HandheldShakePhase{}, PlacePhase{}, PausePhase{1.0}, block};
+  expectSmoothAndJoinedAtRest(Trajectory(script, 11, kDesk_W));
 }
 
 TEST(MotionShake, IsReproducibleForASeedAndDiffersForAnother) {
@@ -230,6 +234,202 @@ TEST(MotionShake, CoversManyDirectionsOfTheField) {
     EXPECT_GT(rate_rms_dps, 120.0) << "seed " << seed;
     EXPECT_LT(rate_rms_dps, 260.0) << "seed " << seed;
   }
+}
+
+// rest, then each new phase type once: the labels and lengths of the timeline
+TEST(MotionTimeline, NewPhaseTypesCarryTheirLabels) {
+  MotionScript script;
+  script.steps = {RestPhase{1.0}, TurntablePhase{}, FreeAccelerationPhase{}, DeskTranslationPhase{},
+                  TiltPhase{}, Figure8Phase{}};
+  const auto timeline = expandTimeline(script);
+  expectContiguousFromZero(timeline);
+  ASSERT_EQ(timeline.size(), 6u);
+  const Phase labels[] = {Phase::kRest, Phase::kTurntable, Phase::kFreeAcceleration,
+                          Phase::kFreeAcceleration, Phase::kTilt, Phase::kFigure8};
+  const double lengths_s[] = {1.0, 60.0, 10.0, 10.0, 20.0, 20.0};
+  for (std::size_t i = 0; i < timeline.size(); ++i) {
+    EXPECT_EQ(timeline[i].phase, labels[i]) << "segment " << i;
+    EXPECT_DOUBLE_EQ(segmentDuration(timeline[i]), lengths_s[i]) << "segment " << i;
+  }
+  EXPECT_EQ(phaseName(Phase::kFreeAcceleration), "free_acceleration");
+  EXPECT_DOUBLE_EQ(totalDuration(script), 121.0);
+  std::vector<std::string> errors;
+  script.validate("motion", errors);
+  EXPECT_TRUE(errors.empty()) << errors.front();
+}
+
+TEST(MotionTimeline, ValidateRejectsPeriodsLongerThanHalfThePhaseAndExcursionsBelowTheLift) {
+  MotionScript script;
+  FreeAccelerationPhase accel;
+  accel.accel_rms_mps2 = 20.0;
+  accel.bandwidth_hz = 1.0;
+  RepeatBlock block;
+  block.until_s = 100.0;
+  block.phases = {TiltPhase{20.0, 30.0 * kDegToRad, 10.0}, TiltPhase{20.0, 30.0 * kDegToRad, 10.5}};
+  script.steps = {DeskTranslationPhase{3.0, 0.1, 2.0}, accel, block};
+  std::vector<std::string> errors;
+  script.validate("motion", errors);
+  ASSERT_EQ(errors.size(), 3u);
+  EXPECT_EQ(errors[0].rfind("motion.steps[0].period_s = 2: must be <= duration_s / 2 = 1.5 s", 0), 0u)
+      << errors[0];
+  // bound 2 x 4 x (20 / sqrt 3 x sqrt(1/2)) / pi^2 = 6.62 m above a 0.2 m lift
+  EXPECT_EQ(errors[1].rfind("motion.steps[1].accel_rms_mps2 = 20 at bandwidth_hz = 1 can move the module 6.6", 0), 0u)
+      << errors[1];
+  EXPECT_EQ(errors[2].rfind("motion.steps[2].phases[1].period_s = 10.5", 0), 0u) << errors[2];
+}
+
+TEST(MotionTrajectory, TurntableSpinsAtTheConfiguredRateAboutWorldUp) {
+  MotionScript script;
+  script.steps = {RestPhase{1.0}, PlacePhase{1.0, 40.0 * kDegToRad}, TurntablePhase{20.0, -30.0 * kDegToRad, 2.0},
+                  PausePhase{1.0}};
+  const Trajectory trajectory(script, 1, kDesk_W);
+  for (double t = 5.0; t <= 20.0; t += 0.5) {  // between the ramps (2 s to 20 s)
+    const ReferenceState s = trajectory.at(t);
+    const Eigen::Vector3d omega_W = s.q_WB * s.omega_B;
+    ASSERT_NEAR(omega_W.z(), -30.0 * kDegToRad, 1e-12) << "t = " << t;
+    ASSERT_NEAR(omega_W.head<2>().norm() + s.alpha_B.norm(), 0.0, 1e-12) << "t = " << t;
+    ASSERT_NEAR((s.p_W - kDesk_W).norm(), 0.0, 1e-15);
+  }
+  // net angle = rate x (duration - ramp) (the ramps are symmetric): -30 x 18 = -540 deg
+  EXPECT_NEAR(netYaw(trajectory, 2.0, 22.0), -540.0 * kDegToRad, 1e-9);
+}
+
+// RMS of |a| over [t0, t1] sampled at 1 ms, and the largest |omega|
+struct MotionStats {
+  double accel_rms_mps2 = 0.0, rate_max_rad_s = 0.0;
+};
+MotionStats statsOver(const Trajectory& trajectory, double t0, double t1) {
+  MotionStats out;
+  int n = 0;
+  for (double t = t0; t < t1; t += 1e-3, ++n) {
+    const ReferenceState s = trajectory.at(t);
+    out.accel_rms_mps2 += s.a_W.squaredNorm();
+    out.rate_max_rad_s = std::max(out.rate_max_rad_s, s.omega_B.norm());
+  }
+  out.accel_rms_mps2 = std::sqrt(out.accel_rms_mps2 / n);
+  return out;
+}
+
+TEST(MotionTrajectory, FreeAccelerationHasTheConfiguredRmsLittleRotationAndReturnsToTheStart) {
+  FreeAccelerationPhase accel;
+  accel.duration_s = 32.0;
+  accel.accel_rms_mps2 = 4.0;
+  MotionScript script;
+  script.steps = {RestPhase{1.0}, accel, PausePhase{1.0}};
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const Trajectory trajectory(script, seed, kDesk_W);
+    const MotionStats stats = statsOver(trajectory, 2.0, 32.0);
+    // the plateau between the 1 s ramps is 2 s to 32 s: RMS exact up to the 1 ms sampling
+    EXPECT_NEAR(stats.accel_rms_mps2, 4.0, 1e-3) << "seed " << seed;
+    EXPECT_LT(stats.rate_max_rad_s, 4.0 * accel.rotation_rms) << "seed " << seed;
+    double min_height = 1.0;
+    for (double t = 1.0; t < 33.0; t += 1e-2) min_height = std::min(min_height, trajectory.at(t).p_W.z() - kDesk_W.z());
+    EXPECT_GE(min_height, -1e-12) << "seed " << seed;
+    const ReferenceState end = trajectory.at(33.5);
+    EXPECT_NEAR((end.p_W - kDesk_W).norm(), 0.0, 1e-12);
+    EXPECT_LT(end.q_WB.angularDistance(Eigen::Quaterniond::Identity()), 1e-12);
+  }
+  // another seed, another shake; the same seed, the same one
+  const Trajectory a(script, 7, kDesk_W), b(script, 7, kDesk_W), c(script, 8, kDesk_W);
+  EXPECT_EQ((a.at(10.0).p_W - b.at(10.0).p_W).norm(), 0.0);
+  EXPECT_GT((a.at(10.0).p_W - c.at(10.0).p_W).norm(), 1e-3);
+}
+
+TEST(MotionTrajectory, DeskTranslationSlidesFlatAlongItsDirectionAndReturns) {
+  MotionScript script;
+  script.steps = {RestPhase{1.0}, DeskTranslationPhase{10.0, 0.1, 2.0, 90.0 * kDegToRad}, PausePhase{1.0}};
+  const Trajectory trajectory(script, 1, kDesk_W);
+  double max_y = 0.0;
+  for (double t = 1.0; t <= 11.0; t += 1e-3) {
+    const ReferenceState s = trajectory.at(t);
+    ASSERT_LT(s.q_WB.angularDistance(Eigen::Quaterniond::Identity()) + s.omega_B.norm(), 1e-15);
+    ASSERT_NEAR(s.p_W.x() - kDesk_W.x(), 0.0, 1e-15);
+    ASSERT_NEAR(s.p_W.z() - kDesk_W.z(), 0.0, 1e-15);
+    max_y = std::max(max_y, s.p_W.y() - kDesk_W.y());
+  }
+  // full amplitude between the ramps: at t = 1 + 2.5 s, sin(2 pi 2.5 / 2) = 1
+  EXPECT_NEAR(max_y, 0.1, 1e-6);
+  EXPECT_NEAR(trajectory.at(3.5).p_W.y() - kDesk_W.y(), 0.1, 1e-12);
+  EXPECT_NEAR((trajectory.at(11.5).p_W - kDesk_W).norm(), 0.0, 1e-12);
+}
+
+double tiltFromUp(const Eigen::Quaterniond& q_WB) {
+  return std::acos(std::clamp((q_WB * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0));
+}
+
+TEST(MotionTrajectory, TiltReachesMaxTiltInEveryDirectionAndReturnsLevel) {
+  MotionScript script;
+  script.steps = {RestPhase{1.0}, TiltPhase{40.0, 30.0 * kDegToRad, 10.0}, PausePhase{1.0}};
+  const Trajectory trajectory(script, 1, kDesk_W);
+  double max_tilt = 0.0, min_tilt = kPi;
+  bool quadrant[4] = {};
+  for (double t = 11.0; t <= 31.0; t += 1e-2) {  // between the ramps
+    const Eigen::Vector3d up_B = trajectory.at(t).q_WB * Eigen::Vector3d::UnitZ();
+    const double tilt = tiltFromUp(trajectory.at(t).q_WB);
+    max_tilt = std::max(max_tilt, tilt);
+    min_tilt = std::min(min_tilt, tilt);
+    quadrant[(up_B.x() > 0) + 2 * (up_B.y() > 0)] = true;
+  }
+  // cos(tilt) = cos(c cos u) cos(c sin u): c on the axes, acos(cos^2(c / sqrt 2)) = 29.6 deg between
+  EXPECT_NEAR(max_tilt * kRadToDeg, 30.0, 1e-3);
+  EXPECT_NEAR(min_tilt * kRadToDeg, std::acos(std::pow(std::cos(30.0 / std::sqrt(2.0) * kDegToRad), 2)) * kRadToDeg,
+              1e-2);
+  for (bool q : quadrant) EXPECT_TRUE(q);
+  EXPECT_LT(tiltFromUp(trajectory.at(41.5).q_WB), 1e-12);
+  EXPECT_NEAR((trajectory.at(20.0).p_W - kDesk_W).norm(), 0.0, 1e-15);
+}
+
+TEST(MotionTrajectory, Figure8ShowsTheFieldFromAllOctantsAndEndsOnTheStartPoint) {
+  MotionScript script;
+  script.steps = {RestPhase{1.0}, Figure8Phase{}, PausePhase{1.0}};
+  const Trajectory trajectory(script, 1, kDesk_W);
+  const Eigen::Vector3d m_W = Environment{}.m_W();
+  bool octant[8] = {};
+  double max_offset = 0.0;
+  for (double t = 1.0; t <= 21.0; t += 1e-2) {
+    const ReferenceState s = trajectory.at(t);
+    const Eigen::Vector3d h_B = s.q_WB.conjugate() * m_W;
+    octant[(h_B.x() > 0) + 2 * (h_B.y() > 0) + 4 * (h_B.z() > 0)] = true;
+    max_offset = std::max(max_offset, (s.p_W - kDesk_W).norm());
+  }
+  for (int o = 0; o < 8; ++o) EXPECT_TRUE(octant[o]) << "octant " << o;
+  // centre 0.25 m up, half-width 0.2 m, half-height 0.1 m
+  EXPECT_LT(max_offset, std::hypot(0.2, 0.35) + 1e-9);
+  EXPECT_GT(max_offset, 0.3);
+  const ReferenceState end = trajectory.at(21.5);
+  EXPECT_NEAR((end.p_W - kDesk_W).norm(), 0.0, 1e-12);
+  EXPECT_LT(tiltFromUp(end.q_WB), 1e-12);  // level again, turned about the vertical only
+}
+
+TEST(MotionTrajectory, VibrationAddsASinusoidOfTheConfiguredPeakAccelerationAlongItsAxis) {
+  PausePhase shaken{4.0};
+  shaken.vibration.accel_amplitude_mps2 = 2.0;
+  shaken.vibration.frequency_hz = 25.0;
+  shaken.vibration.axis = Vibration::Axis::kY;
+  MotionScript script;
+  script.steps = {RestPhase{1.0}, shaken, PausePhase{1.0}};
+  const Trajectory trajectory(script, 1, kDesk_W);
+  double peak = 0.0;
+  for (double t = 1.2; t < 4.8; t += 1e-4) {  // between the 0.2 s fades
+    const ReferenceState s = trajectory.at(t);
+    peak = std::max(peak, std::abs(s.a_W.y()));
+    ASSERT_NEAR(std::abs(s.a_W.x()) + std::abs(s.a_W.z()) + s.omega_B.norm(), 0.0, 1e-15);
+  }
+  EXPECT_NEAR(peak, 2.0, 1e-3);
+  // displacement amplitude a / w^2 = 2 / (50 pi)^2 = 81 um
+  EXPECT_NEAR(trajectory.at(1.41).p_W.y() - kDesk_W.y(), 2.0 / std::pow(50.0 * kPi, 2), 1e-12);  // sin = 1
+  EXPECT_EQ(trajectory.phaseAt(3.0), Phase::kPause);
+  EXPECT_NEAR((trajectory.at(5.5).p_W - kDesk_W).norm(), 0.0, 1e-15);
+}
+
+// The smoothness check of the reference over a script of every new phase type, one vibrating.
+TEST(MotionTrajectory, NewPhasesAreSmoothAndJoinAtRest) {
+  MotionScript script;
+  TiltPhase tilt{6.0, 30.0 * kDegToRad, 2.0};
+  tilt.vibration.accel_amplitude_mps2 = 1.0;
+  script.steps = {RestPhase{0.5}, TurntablePhase{6.0, 90.0 * kDegToRad, 1.0}, FreeAccelerationPhase{6.0},
+                  DeskTranslationPhase{4.0, 0.1, 1.0}, tilt, Figure8Phase{8.0}, PausePhase{0.5}};
+  expectSmoothAndJoinedAtRest(Trajectory(script, 4, kDesk_W));
 }
 
 }  // namespace

@@ -134,6 +134,56 @@ TEST_F(TruthConsistency, SameSeedGivesBitIdenticalStreamsAndAnotherSeedDoesNot) 
   EXPECT_FALSE(same(truth_[2500], other[2500]));
 }
 
+// rest 0.5 s, turntable 6 s at 45 deg/s (1 s ramps), free acceleration 8 s at 3 m/s^2, pause 0.5 s
+MotionScript handlingScript() {
+  MotionScript script;
+  FreeAccelerationPhase accel;
+  accel.duration_s = 8.0;
+  script.steps = {RestPhase{0.5}, TurntablePhase{6.0, 45.0 * kDegToRad, 1.0}, accel, PausePhase{0.5}};
+  return script;
+}
+
+class HandlingTruth : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    params_.sample_rate_hz = 1000.0;
+    truth_ = simulate(handlingScript(), Environment{}, params_, kSeed, &stats_);
+  }
+  static const TruthSample& at(double t_s) { return truth_[static_cast<std::size_t>(std::lround(t_s * 1000.0))]; }
+
+  static inline SimParams params_;
+  static inline SimStats stats_;
+  static inline TruthStream truth_;
+};
+
+TEST_F(HandlingTruth, TurntableGyroReadsTheConfiguredRateAboutUp) {
+  EXPECT_EQ(at(3.0).phase, Phase::kTurntable);
+  for (double t = 2.0; t <= 5.5; t += 0.01) {  // between the ramps (1.5 s to 5.5 s)
+    const Eigen::Vector3d omega_W = at(t).q_WB * at(t).omega_B;
+    ASSERT_NEAR(omega_W.z() * kRadToDeg, 45.0, 1e-3) << "t = " << t;
+    ASSERT_LT(omega_W.head<2>().norm() * kRadToDeg, 1e-3) << "t = " << t;
+  }
+}
+
+TEST_F(HandlingTruth, FreeAccelerationHasTheConfiguredRmsOfSpecificForceMinusGravity) {
+  const Eigen::Vector3d g_W = Environment{}.g_W();
+  const Trajectory reference(handlingScript(), kSeed, at(0.0).p_W);
+  double sum2 = 0.0, reference2 = 0.0;
+  int n = 0;
+  for (double t = 7.5; t < 13.5; t += 1e-3, ++n) {  // between the ramps (6.5 s + 1 s to 14.5 s - 1 s)
+    const TruthSample& s = at(t);
+    EXPECT_EQ(s.phase, Phase::kFreeAcceleration);
+    // f_B = R^T (a_W - g_W): the kinematic acceleration is f_B + R^T g_W
+    sum2 += (s.f_B + s.q_WB.conjugate() * g_W).squaredNorm();
+    reference2 += reference.at(s.t_s).a_W.squaredNorm();
+  }
+  const double rms = std::sqrt(sum2 / n);
+  // the script's plateau RMS is accel_rms exactly; tracking by the PD loop costs a little
+  EXPECT_NEAR(std::sqrt(reference2 / n), 3.0, 1e-3);
+  EXPECT_NEAR(rms, 3.0, 0.03);
+  EXPECT_LT(stats_.max_tracking_error_m, 1e-4);
+}
+
 TEST(TruthSimulation, DecimatesToTheSampleRate) {
   SimParams params;  // 1 kHz physics, 100 Hz samples
   const TruthStream truth = simulate(shortScript(), Environment{}, params, kSeed);

@@ -31,6 +31,10 @@ enum class Phase : std::uint8_t {
   kPlace,             ///< moving back onto the desk
   kDeskRotation,      ///< turning flat on the desk about the vertical
   kPause,             ///< still on the desk between rotations: a "stop" of the paper's tables
+  kTurntable,         ///< spinning at a constant rate about the vertical
+  kFreeAcceleration,  ///< translating with a free (non-gravity) acceleration: hand shaking, desk slides
+  kTilt,              ///< slow tilts in place
+  kFigure8,           ///< the figure-8 in the air before ellipsoid fitting
 };
 
 inline std::string_view phaseName(Phase p) {
@@ -40,6 +44,10 @@ inline std::string_view phaseName(Phase p) {
     case Phase::kPlace: return "place";
     case Phase::kDeskRotation: return "desk_rotation";
     case Phase::kPause: return "pause";
+    case Phase::kTurntable: return "turntable";
+    case Phase::kFreeAcceleration: return "free_acceleration";
+    case Phase::kTilt: return "tilt";
+    case Phase::kFigure8: return "figure8";
   }
   return "unknown";
 }

@@ -22,8 +22,25 @@
 //   desk_rotation   about the world vertical, rate psi' = 2 pi N (1 - cos(2 pi tau)) / T
 //                   (raised cosine, zero rate and acceleration at both ends); clockwise seen
 //                   from above is a negative rate about world z.
+//   turntable       about the world vertical, psi = rate sigma(t), sigma the shake's warped time
+//                   (the rate ramps up and down with a cubic smoothstep, constant in between).
+// The phases below that return to their start pose multiply their excursion by a window W(t):
+// a quintic rise over the ramp, 1, a quintic fall (W, W', W'' vanish at both ends, so the
+// product with any smooth g is C2 and at rest at the joins).
+//   free_acceleration  p = p0 + W (h z + g(t)), g a seeded sum of sinusoids per world axis, one
+//                   in each quarter of [bandwidth/2, bandwidth], scaled so that the RMS of |g''|
+//                   between the ramps is accel_rms exactly; a small windowed rotation wobble about
+//                   the body axes (same form, set by rotation_rms).
+//   desk_translation   p = p0 + W A sin(2 pi t / T) d, d horizontal; attitude held.
+//   tilt            q = q0 Ry(W c cos(2 pi t / T)) Rx(W c sin(2 pi t / T)), c = max_tilt: a lean of
+//                   c whose direction sweeps around the vertical once per period; position held.
+//   figure8         p = p0 + W (h z + L (sin wt) x + (L/2)(sin 2wt) z), roll W (pi/2) sin wt,
+//                   pitch W (pi/3) sin 2wt and a yaw of half a turn per figure, ramped by sigma;
+//                   it ends back at p0, turned about the vertical.
+// Any phase can carry a `vibration:` (see Vibration): a windowed sinusoidal translation added on
+// top of its pose.
 //
-// Randomness. Each handheld_shake segment draws from its own splitmix64 stream seeded from
+// Randomness. Each handheld_shake and free_acceleration segment draws from its own splitmix64 stream seeded from
 // (run seed, segment index): portable bits, and phases never share a stream.
 
 #include <Eigen/Core>
@@ -39,14 +56,40 @@
 
 namespace imubench::sim {
 
+/// A sinusoidal translational vibration along a world axis, on top of any phase (off by
+/// default): x = W(t) (a / w^2) sin(w t), W the window that fades it in and out (at rest at the
+/// joins), so the peak of its acceleration is a between the fades.
+struct Vibration {
+  enum class Axis { kX, kY, kZ };
+  double accel_amplitude_mps2 = 0.0;  ///< peak acceleration a (m/s^2); 0 = no vibration
+  double frequency_hz = 20.0;         ///< frequency (Hz)
+  Axis axis = Axis::kZ;               ///< world axis of the displacement
+  double ramp_s = 0.2;                ///< fade-in and fade-out time (s), at most half the phase
+
+  template <class V>
+  void visit(V& v) {
+    v.value(Field{"accel_amplitude_mps2", "m/s^2", 1.0, Range::atLeast(0.0),
+                  "peak acceleration of the vibration; 0 = none"},
+            accel_amplitude_mps2);
+    v.value(Field{"frequency_hz", "Hz", 1.0, Range::above(0.0), "vibration frequency"}, frequency_hz);
+    v.choice(Choice<Axis>{"axis", {{"x", Axis::kX}, {"y", Axis::kY}, {"z", Axis::kZ}},
+                          "world axis of the vibration"},
+             axis);
+    v.value(Field{"ramp_s", "s", 1.0, Range::above(0.0), "fade-in and fade-out time (clamped to duration/2)"},
+            ramp_s);
+  }
+};
+
 /// Still on the desk before the calibration shake.
 struct RestPhase {
   static constexpr const char* kType = "rest";
   double duration_s = 5.0;  ///< length (s)
+  Vibration vibration{};  ///< optional vibration on top (`vibration:`)
 
   template <class V>
   void visit(V& v) {
     v.value(Field{"duration_s", "s", 1.0, Range::above(0.0), "length of the phase"}, duration_s);
+    v.group("vibration", vibration);
   }
 };
 
@@ -59,6 +102,7 @@ struct HandheldShakePhase {
   double bandwidth_hz = 1.0;                    ///< highest frequency of the random rotation (Hz)
   double translation_rms_m = 0.01;              ///< RMS of the hand's wobble per axis (m)
   double ramp_s = 0.5;                          ///< time to speed up from / slow down to rest (s), at most duration/2
+  Vibration vibration{};  ///< optional vibration on top (`vibration:`)
 
   template <class V>
   void visit(V& v) {
@@ -77,6 +121,7 @@ struct HandheldShakePhase {
     v.value(Field{"ramp_s", "s", 1.0, Range::above(0.0),
                   "time to speed up from and slow down to rest (clamped to duration/2)"},
             ramp_s);
+    v.group("vibration", vibration);
   }
 };
 
@@ -85,6 +130,7 @@ struct PlacePhase {
   static constexpr const char* kType = "place";
   double duration_s = 3.0;  ///< length (s)
   double yaw = 0.0;         ///< heading of the module once placed (rad)
+  Vibration vibration{};  ///< optional vibration on top (`vibration:`)
 
   template <class V>
   void visit(V& v) {
@@ -92,6 +138,7 @@ struct PlacePhase {
     v.value(Field{"yaw_deg", "deg", kRadToDeg, Range::closed(-180.0, 180.0),
                   "heading once placed on the desk"},
             yaw);
+    v.group("vibration", vibration);
   }
 };
 
@@ -102,6 +149,7 @@ struct DeskRotationPhase {
   double turns = 3.0;                         ///< number of full turns (-)
   double duration_s = 10.0;                   ///< length (s); peak rate = 2 * 360 deg * turns / duration
   Direction direction = Direction::kClockwise;  ///< seen from above; clockwise = negative rate about z
+  Vibration vibration{};  ///< optional vibration on top (`vibration:`)
 
   template <class V>
   void visit(V& v) {
@@ -113,6 +161,137 @@ struct DeskRotationPhase {
                                 {"counterclockwise", Direction::kCounterclockwise}},
                                "sense of rotation seen from above"},
              direction);
+    v.group("vibration", vibration);
+  }
+};
+
+/// Spin at a constant rate about the world vertical, as on a rate table, with smooth spin-up and
+/// spin-down ramps. A long spin passes the stillness test of the paper's bias tracker (eq. 2).
+struct TurntablePhase {
+  static constexpr const char* kType = "turntable";
+  double duration_s = 60.0;        ///< length (s), ramps included
+  double rate = 30.0 * kDegToRad;  ///< rate about world up between the ramps, signed (rad/s)
+  double ramp_s = 2.0;             ///< spin-up and spin-down time (s), at most duration/2
+  Vibration vibration{};  ///< optional vibration on top (`vibration:`)
+
+  template <class V>
+  void visit(V& v) {
+    v.value(Field{"duration_s", "s", 1.0, Range::above(0.0), "length of the phase, ramps included"},
+            duration_s);
+    v.value(Field{"rate_dps", "deg/s", kRadToDeg, Range::closed(-2000.0, 2000.0),
+                  "constant rate about world up between the ramps (negative: clockwise from above)"},
+            rate);
+    v.value(Field{"ramp_s", "s", 1.0, Range::above(0.0),
+                  "spin-up and spin-down time (clamped to duration/2)"},
+            ramp_s);
+    v.group("vibration", vibration);
+  }
+};
+
+/// Shake in the hand with random translational acceleration and little rotation: lifted by
+/// lift_height_m, then back to the start pose. Exercises the accelerometer trust xi_a.
+struct FreeAccelerationPhase {
+  static constexpr const char* kType = "free_acceleration";
+  double duration_s = 10.0;                   ///< length (s), ramps included
+  double accel_rms_mps2 = 3.0;                ///< RMS of |a_W| between the ramps (m/s^2)
+  double bandwidth_hz = 3.0;                  ///< highest frequency of the acceleration (Hz); lowest is half
+  double rotation_rms = 5.0 * kDegToRad;      ///< approximate RMS of |omega| between the ramps (rad/s)
+  double lift_height_m = 0.2;                 ///< height above the start pose (m)
+  double ramp_s = 1.0;                        ///< time to lift and start shaking / to stop and set down (s)
+  Vibration vibration{};  ///< optional vibration on top (`vibration:`)
+
+  template <class V>
+  void visit(V& v) {
+    v.value(Field{"duration_s", "s", 1.0, Range::above(0.0), "length of the phase, ramps included"},
+            duration_s);
+    v.value(Field{"accel_rms_mps2", "m/s^2", 1.0, Range::atLeast(0.0),
+                  "RMS of the translational acceleration between the ramps"},
+            accel_rms_mps2);
+    v.value(Field{"bandwidth_hz", "Hz", 1.0, Range::above(0.0),
+                  "highest frequency of the acceleration (the lowest is half of it)"},
+            bandwidth_hz);
+    v.value(Field{"rotation_rms_dps", "deg/s", kRadToDeg, Range::atLeast(0.0),
+                  "approximate RMS angular rate of the hand's wobble"},
+            rotation_rms);
+    v.value(Field{"lift_height_m", "m", 1.0, Range::atLeast(0.0), "height lifted above the start pose"},
+            lift_height_m);
+    v.value(Field{"ramp_s", "s", 1.0, Range::above(0.0),
+                  "time to lift and start shaking, and to stop and set down (clamped to duration/2)"},
+            ramp_s);
+    v.group("vibration", vibration);
+  }
+};
+
+/// Slide back and forth flat on the desk, without rotation, ending where it started.
+struct DeskTranslationPhase {
+  static constexpr const char* kType = "desk_translation";
+  double duration_s = 10.0;  ///< length (s)
+  double amplitude_m = 0.1;  ///< peak displacement from the start, between the ramps (m)
+  double period_s = 2.0;     ///< period of one back-and-forth slide (s)
+  double direction = 0.0;    ///< direction of the slides, from world x towards world y (rad)
+  Vibration vibration{};  ///< optional vibration on top (`vibration:`)
+
+  template <class V>
+  void visit(V& v) {
+    v.value(Field{"duration_s", "s", 1.0, Range::above(0.0), "length of the phase"}, duration_s);
+    v.value(Field{"amplitude_m", "m", 1.0, Range::atLeast(0.0), "peak displacement from the start"},
+            amplitude_m);
+    v.value(Field{"period_s", "s", 1.0, Range::above(0.0),
+                  "period of one slide back and forth (also the ramp time, at most duration/2)"},
+            period_s);
+    v.value(Field{"direction_deg", "deg", kRadToDeg, Range::closed(-180.0, 180.0),
+                  "direction of the slides, from world x towards world y"},
+            direction);
+    v.group("vibration", vibration);
+  }
+};
+
+/// Slow tilts in place: the module leans by up to max_tilt (exactly max_tilt four times per
+/// period, 29.6 deg at worst for 30) in a direction that sweeps once around the vertical per
+/// period (coning), easing in and out of level.
+struct TiltPhase {
+  static constexpr const char* kType = "tilt";
+  double duration_s = 20.0;          ///< length (s), ramps included
+  double max_tilt = 30.0 * kDegToRad;  ///< tilt from the start attitude between the ramps (rad)
+  double period_s = 10.0;            ///< time for the lean to sweep once around (s); also the ramp time
+  Vibration vibration{};  ///< optional vibration on top (`vibration:`)
+
+  template <class V>
+  void visit(V& v) {
+    v.value(Field{"duration_s", "s", 1.0, Range::above(0.0), "length of the phase"}, duration_s);
+    v.value(Field{"max_tilt_deg", "deg", kRadToDeg, Range::closed(0.0, 80.0),
+                  "tilt away from the start attitude between the ramps"},
+            max_tilt);
+    v.value(Field{"period_s", "s", 1.0, Range::above(0.0),
+                  "time for the lean to sweep once around (also the ramp time, at most duration/2)"},
+            period_s);
+    v.group("vibration", vibration);
+  }
+};
+
+/// The figure-8 in the air used before ellipsoid fitting: the hand traces a figure 8 while the
+/// module rolls, pitches and turns, showing the magnetometer the field from many directions.
+struct Figure8Phase {
+  static constexpr const char* kType = "figure8";
+  double duration_s = 20.0;    ///< length (s), ramps included
+  double period_s = 4.0;       ///< time for one figure 8 (s)
+  double size_m = 0.2;         ///< half-width of the figure 8 (m)
+  double lift_height_m = 0.25; ///< height of the figure's centre above the start pose (m)
+  double ramp_s = 1.0;         ///< time to lift and speed up / slow down and set down (s)
+  Vibration vibration{};  ///< optional vibration on top (`vibration:`)
+
+  template <class V>
+  void visit(V& v) {
+    v.value(Field{"duration_s", "s", 1.0, Range::above(0.0), "length of the phase, ramps included"},
+            duration_s);
+    v.value(Field{"period_s", "s", 1.0, Range::above(0.0), "time for one figure 8"}, period_s);
+    v.value(Field{"size_m", "m", 1.0, Range::atLeast(0.0), "half-width of the figure 8"}, size_m);
+    v.value(Field{"lift_height_m", "m", 1.0, Range::atLeast(0.0), "height of the figure's centre"},
+            lift_height_m);
+    v.value(Field{"ramp_s", "s", 1.0, Range::above(0.0),
+                  "time to lift and speed up, and to slow down and set down (clamped to duration/2)"},
+            ramp_s);
+    v.group("vibration", vibration);
   }
 };
 
@@ -120,14 +299,18 @@ struct DeskRotationPhase {
 struct PausePhase {
   static constexpr const char* kType = "pause";
   double duration_s = 6.5;  ///< length (s)
+  Vibration vibration{};  ///< optional vibration on top (`vibration:`)
 
   template <class V>
   void visit(V& v) {
     v.value(Field{"duration_s", "s", 1.0, Range::above(0.0), "length of the phase"}, duration_s);
+    v.group("vibration", vibration);
   }
 };
 
-using BasicPhase = std::variant<RestPhase, HandheldShakePhase, PlacePhase, DeskRotationPhase, PausePhase>;
+using BasicPhase = std::variant<RestPhase, HandheldShakePhase, PlacePhase, DeskRotationPhase, PausePhase,
+                                TurntablePhase, FreeAccelerationPhase, DeskTranslationPhase, TiltPhase,
+                                Figure8Phase>;
 
 /// Repeats its phases in whole cycles while the next full cycle still ends by until_s, then
 /// extends the last phase of the last cycle (if it is a pause) or appends a pause, so that the
@@ -144,12 +327,16 @@ struct RepeatBlock {
   }
 };
 
-using MotionStep = std::variant<RestPhase, HandheldShakePhase, PlacePhase, DeskRotationPhase, PausePhase, RepeatBlock>;
+using MotionStep = std::variant<RestPhase, HandheldShakePhase, PlacePhase, DeskRotationPhase, PausePhase,
+                                TurntablePhase, FreeAccelerationPhase, DeskTranslationPhase, TiltPhase,
+                                Figure8Phase, RepeatBlock>;
 
 struct MotionScript {
   std::vector<MotionStep> steps;
 
-  /// Cross-step rules: at least one step, no empty repeat, until_s not before the block starts.
+  /// Cross-step rules: at least one step, no empty repeat, until_s not before the block starts;
+  /// per phase, combinations the ranges cannot catch (a free acceleration whose vertical
+  /// excursion could exceed its lift, a tilt or slide period longer than half the phase).
   void validate(const std::string& path, std::vector<std::string>& errors) const;
 };
 
@@ -209,9 +396,11 @@ class Trajectory {
   };
   struct Segment {
     ReferenceState start;           ///< pose at the segment's start (at rest)
-    Sinusoids angle[3];             ///< shake: yaw, pitch, roll about body z, y, x (rad)
-    Sinusoids wobble[3];            ///< shake: translation per world axis (m)
+    Sinusoids angle[3];             ///< shake, free acceleration: yaw, pitch, roll about body z, y, x (rad)
+    Sinusoids wobble[3];            ///< shake, free acceleration: translation per world axis (m)
   };
+  /// Scales a free acceleration's translation so that its RMS between the ramps is accel_rms.
+  static void normalizeFreeAcceleration(Segment& data, const FreeAccelerationPhase& accel, double duration_s);
   std::size_t segmentIndex(double t_s) const;
   ReferenceState evaluate(std::size_t index, double t_local_s) const;
 
