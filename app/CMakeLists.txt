@@ -33,7 +33,8 @@ add_library(imubench_app STATIC
   src/cli.cpp)
 target_include_directories(imubench_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(imubench_app PUBLIC
-  imubench_core imubench::truth imubench::sensor imubench::estimator imubench::metrics imubench::report
+  imubench_core imubench::truth imubench::sensor imubench::estimator imubench::magfit imubench::metrics
+  imubench::report
   yaml-cpp)
 target_compile_definitions(imubench_app PRIVATE
   IMUBENCH_VERSION_STRING="${IMUBENCH_VERSION_STRING}")

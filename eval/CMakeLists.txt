@@ -5,7 +5,8 @@ add_library(imubench_metrics
   src/stop_deviation.cpp
   src/statistics.cpp
   src/score.cpp
-  src/allan.cpp)
+  src/allan.cpp
+  src/calibration_metrics.cpp)
 add_library(imubench::metrics ALIAS imubench_metrics)
 target_include_directories(imubench_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(imubench_metrics PUBLIC imubench_core)

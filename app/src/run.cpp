@@ -1,6 +1,5 @@
 #include "imubench/app/run.hpp"
 
-#include <Eigen/LU>
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -165,8 +164,12 @@ EstimatorResult runEstimator(const EstimatorSpec& spec, const ImuStream& imu, do
   return r;
 }
 
-void scoreEstimator(EstimatorResult& r, const TruthStream& truth, const sim::SensorTruth& sensor_truth,
-                    const eval::EvalParams& params) {
+eval::MagCalibration effectiveMagCalibration(const sim::SensorTruth& sensor_truth) {
+  return {sensor_truth.soft_iron_W * sensor_truth.mag_misalignment_R, sensor_truth.hard_iron_V_uT};
+}
+
+void scoreEstimator(EstimatorResult& r, const TruthStream& truth, const ImuStream& imu,
+                    const sim::SensorTruth& sensor_truth, const eval::EvalParams& params) {
   std::vector<double> t(truth.size());
   std::vector<Phase> phase(truth.size());
   std::vector<Eigen::Quaterniond> q_true(truth.size());
@@ -180,31 +183,6 @@ void scoreEstimator(EstimatorResult& r, const TruthStream& truth, const sim::Sen
   r.heading_error_signed_rad = eval::signedHeadingErrors(r.q_WB, q_true);
   r.stops = eval::stopDeviation(t, phase, r.heading_error_signed_rad, params);
 
-  // calibration at the end of the run, for estimators that expose V^ and W^
-  if (r.q_WB.empty()) return;
-  const std::size_t last = r.q_WB.size() - 1;
-  auto final_value = [&](const std::string& name, double& out) {
-    const auto y = r.channel(name);
-    if (y.empty()) return false;
-    out = y[last];
-    return true;
-  };
-  Eigen::Vector3d V_hat;
-  if (final_value("hard_iron_x_uT", V_hat.x()) && final_value("hard_iron_y_uT", V_hat.y()) &&
-      final_value("hard_iron_z_uT", V_hat.z())) {
-    r.hard_iron_error_uT = (V_hat - sensor_truth.hard_iron_V_uT).norm();
-  }
-  Eigen::Matrix3d W_hat;
-  bool has_W = true;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      has_W = has_W && final_value("soft_iron_" + std::to_string(i) + std::to_string(j), W_hat(i, j));
-    }
-  }
-  if (has_W) {
-    const Eigen::Matrix3d& W = sensor_truth.soft_iron_W;
-    r.soft_iron_error = (W_hat / std::cbrt(W_hat.determinant()) - W / std::cbrt(W.determinant())).norm();
-  }
   const auto calibrated = r.channel("mag_calibrated");
   for (std::size_t k = 0; k < calibrated.size(); ++k) {
     if (calibrated[k] > 0.5) {
@@ -212,6 +190,52 @@ void scoreEstimator(EstimatorResult& r, const TruthStream& truth, const sim::Sen
       break;
     }
   }
+
+  // calibration, for estimators that expose V^ (hard_iron_*_uT) and W^ (soft_iron_rc) at every sample
+  std::vector<std::vector<double>> V_hat, W_hat;  // per channel, W^ row-major
+  for (const char* axis : {"x", "y", "z"}) V_hat.push_back(r.channel(std::string("hard_iron_") + axis + "_uT"));
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) W_hat.push_back(r.channel("soft_iron_" + std::to_string(i) + std::to_string(j)));
+  }
+  const auto missing = [](const std::vector<std::vector<double>>& channels) {
+    return std::any_of(channels.begin(), channels.end(), [](const auto& c) { return c.empty(); });
+  };
+  if (r.q_WB.empty() || missing(V_hat) || missing(W_hat)) return;
+  const std::size_t n = std::min(r.q_WB.size(), truth.size());
+  std::vector<eval::MagCalibration> estimates(n);
+  std::vector<Eigen::Vector3d> h_B(n), m_B(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    for (Eigen::Index i = 0; i < 3; ++i) {
+      const auto row = static_cast<std::size_t>(i);
+      estimates[k].V_uT(i) = V_hat[row][k];
+      for (Eigen::Index j = 0; j < 3; ++j) estimates[k].W(i, j) = W_hat[3 * row + static_cast<std::size_t>(j)][k];
+    }
+    h_B[k] = truth[k].h_B;
+    m_B[k] = imu[k].mag_B;
+  }
+  r.calibration = eval::scoreCalibration(std::span(t).first(n), estimates, effectiveMagCalibration(sensor_truth), h_B,
+                                         m_B, r.channel("field_norm_uT"), std::span(mask).first(n));
+}
+
+EllipsoidBaseline fitEllipsoidBaseline(const TruthStream& truth, const ImuStream& imu,
+                                       const sim::SensorTruth& sensor_truth, const eval::EvalParams& params) {
+  const std::size_t n = std::min(truth.size(), imu.size());
+  std::vector<double> t(n);
+  std::vector<Eigen::Vector3d> h_B(n), m_B(n), window;
+  for (std::size_t k = 0; k < n; ++k) {
+    t[k] = truth[k].t_s;
+    h_B[k] = truth[k].h_B;
+    m_B[k] = imu[k].mag_B;
+    if (truth[k].phase == Phase::kHandheld) window.push_back(m_B[k]);
+  }
+  EllipsoidBaseline e;
+  e.points = window.size();
+  e.fit = fitEllipsoid(window);
+  if (!e.fit.ok) return e;
+  const eval::MagCalibration estimate{e.fit.correction.inverse(), e.fit.hard_iron_uT};
+  e.calibration = eval::scoreCalibration(t, std::span(&estimate, 1), effectiveMagCalibration(sensor_truth), h_B, m_B,
+                                         {}, eval::scoringMask(t, params.warmup_s));
+  return e;
 }
 
 RunResult runScenario(const Scenario& scenario, const RunOptions& options, std::ostream& progress) {
@@ -244,11 +268,19 @@ RunResult runScenario(const Scenario& scenario, const RunOptions& options, std::
   std::vector<EstimatorResult> results(scenario.estimators.size());
   parallelFor(results.size(), threads, [&](std::size_t i) {
     results[i] = runEstimator(scenario.estimators[i], imu, nominal_dt_s);
-    scoreEstimator(results[i], truth, sensor_truth, scenario.evaluation);
+    scoreEstimator(results[i], truth, imu, sensor_truth, scenario.evaluation);
   });
   stages.push_back({"estimate_and_score", secondsSince(t0)});
   progress << "  estimators: " << results.size() << " on " << std::min<std::size_t>(threads, results.size())
            << " threads in " << fixed(stages.back().wall_s, 2) << " s\n";
+
+  t0 = Clock::now();
+  EllipsoidBaseline ellipsoid = fitEllipsoidBaseline(truth, imu, sensor_truth, scenario.evaluation);
+  stages.push_back({"ellipsoid_fit", secondsSince(t0)});
+  progress << "  ellipsoid fit on " << ellipsoid.points << " hand-held samples: "
+           << (ellipsoid.fit.ok ? "residual RMS " + fixed(ellipsoid.fit.residual_rms_uT, 3) + " uT"
+                                : "refused: " + ellipsoid.fit.refusal)
+           << " in " << fixed(stages.back().wall_s, 3) << " s\n";
 
   // files and figures: independent jobs, each writing its own file
   t0 = Clock::now();
@@ -299,6 +331,27 @@ RunResult runScenario(const Scenario& scenario, const RunOptions& options, std::
                   "field_norm.png", error);
       });
     }
+    eval::Figure direction;
+    direction.title = "Calibrated field direction error against truth";
+    direction.x_label = "time (s)";
+    direction.panels = {eval::Panel{"", "direction error (deg)", {}, std::nullopt, std::nullopt, 1.0, true}};
+    for (const auto& r : results) {
+      if (r.calibration) {
+        direction.panels[0].series.push_back(lineSeries(r.spec.name, t, r.calibration->direction_error_deg));
+      }
+    }
+    if (ellipsoid.calibration) {
+      direction.panels[0].series.push_back(
+          lineSeries("ellipsoid fit (hand-held window)", t, ellipsoid.calibration->direction_error_deg));
+    }
+    if (!direction.panels[0].series.empty()) {
+      plots.push_back("field_direction_error.png");
+      jobs.emplace_back([&, direction] {
+        std::string error;
+        checkPlot(eval::writePlotPng(direction, (dir / "field_direction_error.png").string(), &error),
+                  "field_direction_error.png", error);
+      });
+    }
     // one panel per trust function: both live in [0, 1] and would hide each other in one
     eval::Figure trust;
     trust.title = "Trust functions of the accelerometer (eq. 9) and magnetometer (eq. 11)";
@@ -314,7 +367,7 @@ RunResult runScenario(const Scenario& scenario, const RunOptions& options, std::
     }
   }
   const RunRecord record{scenario, truth.back().t_s - truth.front().t_s, sim::totalTurns(scenario.motion), results,
-                         plots};
+                         plots, ellipsoid};
   jobs.emplace_back([&] { writeText(dir / "resolved.yaml", resolvedYaml(scenario)); });
   jobs.emplace_back([&] { writeText(dir / "metrics.json", metricsJson(record)); });
   jobs.emplace_back([&] { writeText(dir / "summary.md", summaryMarkdown(record)); });
@@ -349,6 +402,7 @@ RunResult runScenario(const Scenario& scenario, const RunOptions& options, std::
   progress << "summary: " << result.summary.string() << "\n";
   for (const auto& p : result.plots) progress << "plot: " << p.string() << "\n";
   result.estimators = std::move(results);
+  result.ellipsoid = std::move(ellipsoid);
   return result;
 }
 

@@ -43,6 +43,76 @@ std::string referenceText(const eval::EvalParams& evaluation) {
   return "the first stop after the calibration shake";
 }
 
+/// The calibration figures of evaluation.md; JsonWriter writes NaN ("never", "no value") as null.
+void writeCalibration(JsonWriter& json, const eval::CalibrationScore& c) {
+  json.key("field_direction_error_rmse_deg").number(c.direction_error_rmse_deg);
+  json.key("hard_iron_error_uT").number(c.hard_iron_error_uT);
+  json.key("soft_iron_error_scale_free").number(c.soft_iron_error_scale_free);
+  json.key("soft_iron_shape_error").number(c.soft_iron_shape_error);
+  json.key("sphericity_std_rel").beginObject();
+  json.key("raw").number(c.raw.std_rel);
+  json.key("calibrated").number(c.calibrated.std_rel);
+  json.endObject();
+  json.key("sphericity_max_rel").beginObject();
+  json.key("raw").number(c.raw.max_rel);
+  json.key("calibrated").number(c.calibrated.max_rel);
+  json.endObject();
+  json.key("convergence_samples_paper").number(c.paper_convergence.samples);
+  json.key("convergence_level_paper_uT").number(c.paper_convergence.level_uT);
+  json.key("convergence_time_1deg_s").number(c.below_1deg.time_s);
+  json.key("convergence_time_2deg_s").number(c.below_2deg.time_s);
+  json.key("convergence_time_5deg_s").number(c.below_5deg.time_s);
+  json.key("convergence_samples_1deg").number(c.below_1deg.samples);
+  json.key("convergence_samples_2deg").number(c.below_2deg.samples);
+  json.key("convergence_samples_5deg").number(c.below_5deg.samples);
+}
+
+void writeVector(JsonWriter& json, const Eigen::Vector3d& v) {
+  json.beginArray();
+  for (int i = 0; i < 3; ++i) json.number(v(i));
+  json.endArray();
+}
+
+void writeEllipsoid(JsonWriter& json, const EllipsoidBaseline& e) {
+  json.key("ellipsoid_fit").beginObject();
+  json.key("window").string(phaseName(Phase::kHandheld));
+  json.key("points").integer(static_cast<std::int64_t>(e.points));
+  json.key("ok").boolean(e.fit.ok);
+  if (!e.fit.ok) json.key("refusal").string(e.fit.refusal);
+  json.key("hard_iron_uT");
+  writeVector(json, e.fit.hard_iron_uT);
+  json.key("correction_A").beginArray();
+  for (int i = 0; i < 3; ++i) writeVector(json, e.fit.correction.row(i).transpose());
+  json.endArray();
+  json.key("radius_uT").number(e.fit.radius_uT);
+  json.key("residual_rms_uT").number(e.fit.residual_rms_uT);
+  json.key("coverage").number(e.fit.coverage);
+  json.key("solution_usable").boolean(e.fit.solution_usable);
+  json.key("iterations").integer(e.fit.iterations);
+  json.key("solver_report").string(e.fit.solver_report);
+  if (e.calibration) writeCalibration(json, *e.calibration);
+  json.endObject();
+}
+
+/// x with its unit, or "n/a" without one.
+std::string withUnit(double x, int decimals, const std::string& unit) {
+  return std::isfinite(x) ? fixed(x, decimals) + unit : "n/a";
+}
+
+/// One row of the calibration table.
+std::string calibrationRow(const std::string& name, const eval::CalibrationScore& c, double calibrated_at_s) {
+  return "| " + name + " | " + withUnit(c.direction_error_rmse_deg, 3, "°") + " | " +
+         withUnit(c.hard_iron_error_uT, 2, " uT") + " | " + fixed(c.soft_iron_error_scale_free, 4) + " | " +
+         fixed(c.soft_iron_shape_error, 4) + " | " + fixed(c.paper_convergence.samples, 0) + " | " +
+         withUnit(c.below_1deg.time_s, 2, " s") + " | " + withUnit(c.below_2deg.time_s, 2, " s") + " | " +
+         withUnit(c.below_5deg.time_s, 2, " s") + " | " + withUnit(calibrated_at_s, 2, " s") + " |\n";
+}
+
+std::string sphericityRow(const std::string& name, const eval::Sphericity& s) {
+  return "| " + name + " | " + withUnit(s.mean_norm_uT, 2, " uT") + " | " + withUnit(100.0 * s.std_rel, 2, " %") +
+         " | " + withUnit(100.0 * s.max_rel, 2, " %") + " |\n";
+}
+
 }  // namespace
 
 std::string metricsJson(const RunRecord& run) {
@@ -70,12 +140,12 @@ std::string metricsJson(const RunRecord& run) {
     json.key("stops").integer(static_cast<std::int64_t>(e.stops.stops.size()));
     json.key("stop_deviation_valid").boolean(e.stops.valid);
     if (!e.stops.note.empty()) json.key("stop_deviation_note").string(e.stops.note);
-    if (std::isfinite(e.hard_iron_error_uT)) json.key("hard_iron_error_uT").number(e.hard_iron_error_uT);
-    if (std::isfinite(e.soft_iron_error)) json.key("soft_iron_error_scale_free").number(e.soft_iron_error);
+    if (e.calibration) writeCalibration(json, *e.calibration);
     if (!e.channel("mag_calibrated").empty()) json.key("mag_calibrated_time_s").number(e.mag_calibrated_time_s);
     json.endObject();
   }
   json.endObject();
+  writeEllipsoid(json, run.ellipsoid);
   json.endObject();
   return json.text();
 }
@@ -119,17 +189,44 @@ std::string summaryMarkdown(const RunRecord& run) {
           fixed(e.attitude.heading_max_deg, 2) + "° |\n";
   }
 
-  bool any_calibration = false;
-  for (const auto& e : run.estimators) any_calibration = any_calibration || std::isfinite(e.hard_iron_error_uT);
+  const EllipsoidBaseline& ellipsoid = run.ellipsoid;
+  bool any_calibration = ellipsoid.calibration.has_value();
+  for (const auto& e : run.estimators) any_calibration = any_calibration || e.calibration.has_value();
   if (any_calibration) {
-    md += "\n## Magnetometer calibration at the end of the run\n\n";
-    md += "| estimator | hard-iron error | soft-iron error (scale-free) | calibrated at |\n|---|---|---|---|\n";
+    md += "\n## Magnetometer calibration against truth\n\n";
+    md += "Reference: the effective soft iron W R_mis (magnetometer misalignment included) and V. Direction error: "
+          "angle between W^^-1 (W h + V - V^) and h, RMS over t >= " +
+          fixed(s.evaluation.warmup_s, 1) +
+          " s; iron errors of the final estimate (ellipsoid fit: W^ = A^-1, V^ = b); convergence: the paper's fig. 8 "
+          "count (the sample at which |h^| first reaches mean + 1 std of |h_wv|) and the time from which the "
+          "direction error stays below 1°, 2°, 5°.\n\n";
+    md += "| calibration | direction error RMS | hard-iron error | soft-iron error (scale-free) | shape error | "
+          "paper count | < 1° from | < 2° from | < 5° from | calibrated at |\n|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& e : run.estimators) {
-      if (!std::isfinite(e.hard_iron_error_uT)) continue;
-      md += "| `" + e.spec.name + "` | " + fixed(e.hard_iron_error_uT, 2) + " uT | " + fixed(e.soft_iron_error, 4) +
-            " | " + fixed(e.mag_calibrated_time_s, 2) + " s |\n";
+      if (e.calibration) md += calibrationRow("`" + e.spec.name + "`", *e.calibration, e.mag_calibrated_time_s);
+    }
+    if (ellipsoid.calibration) {
+      md += calibrationRow("ellipsoid fit (hand-held)", *ellipsoid.calibration, std::nan(""));
+    }
+    md += "\nSphericity over t >= " + fixed(s.evaluation.warmup_s, 1) +
+          " s (the paper's figs. 6 and 7): std and max of |h| - mean |h| relative to the mean; calibrated data are "
+          "the readings corrected by the final estimate.\n\n| data | mean abs h | std | max |\n|---|---|---|---|\n";
+    const eval::CalibrationScore* any = ellipsoid.calibration ? &*ellipsoid.calibration : nullptr;
+    for (const auto& e : run.estimators) {
+      if (!any && e.calibration) any = &*e.calibration;
+    }
+    md += sphericityRow("raw", any->raw);
+    if (ellipsoid.calibration) md += sphericityRow("ellipsoid fit", ellipsoid.calibration->calibrated);
+    for (const auto& e : run.estimators) {
+      if (e.calibration) md += sphericityRow("`" + e.spec.name + "`", e.calibration->calibrated);
     }
   }
+  md += "\nEllipsoid fit on the " + std::to_string(ellipsoid.points) + " hand-held samples: " +
+        (ellipsoid.fit.ok ? "residual RMS " + fixed(ellipsoid.fit.residual_rms_uT, 3) + " uT, coverage " +
+                                fixed(ellipsoid.fit.coverage, 3) + ", " + std::to_string(ellipsoid.fit.iterations) +
+                                " iterations."
+                          : "refused: " + ellipsoid.fit.refusal + ".") +
+        "\n";
 
   if (!run.plots.empty()) {
     md += "\n## Figures\n\n";

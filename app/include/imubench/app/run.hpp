@@ -11,13 +11,16 @@
 #include <filesystem>
 #include <iosfwd>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "imubench/app/scenario.hpp"
 #include "imubench/core/streams.hpp"
 #include "imubench/eval/attitude_error.hpp"
+#include "imubench/eval/calibration_metrics.hpp"
 #include "imubench/eval/stop_deviation.hpp"
+#include "imubench/magfit/ellipsoid_fit.hpp"
 #include "imubench/sim/sensor_model.hpp"
 
 namespace imubench::app {
@@ -38,8 +41,9 @@ struct EstimatorResult {
   std::vector<double> heading_error_signed_rad;  ///< yaw of the error quaternion per sample
   eval::AttitudeMetrics attitude;              ///< RMSE over t >= warmup_s
   eval::StopDeviation stops;                   ///< heading deviation at stops
-  double hard_iron_error_uT = std::numeric_limits<double>::quiet_NaN();  ///< |V^ - V| at the end (estimators that expose V^)
-  double soft_iron_error = std::numeric_limits<double>::quiet_NaN();     ///< scale-free |W^/cbrt det - W/cbrt det|_F at the end
+  /// Calibration against the effective truth (W R_mis, V), for estimators that expose V^ and W^
+  /// (hard_iron_*_uT and soft_iron_rc channels): the per-sample estimates, final figures at the end.
+  std::optional<eval::CalibrationScore> calibration;
   double mag_calibrated_time_s = std::numeric_limits<double>::quiet_NaN();  ///< first time the calibration gate was open
 
   /// One diagnostic channel over the run (empty if the estimator has no such channel).
@@ -49,15 +53,32 @@ struct EstimatorResult {
 /// Feeds the stream to a fresh estimator of spec: dt = t[k] - t[k-1], the first nominal_dt_s.
 EstimatorResult runEstimator(const EstimatorSpec& spec, const ImuStream& imu, double nominal_dt_s);
 
+/// The calibration the magnetometer readings follow, m = W R_mis h_B + V: the reference that
+/// estimates of W are scored against (an estimator cannot tell misalignment from soft iron).
+eval::MagCalibration effectiveMagCalibration(const sim::SensorTruth& sensor_truth);
+
 /// Scores an estimator's output against the truth (attitude, stops, calibration).
-void scoreEstimator(EstimatorResult& result, const TruthStream& truth, const sim::SensorTruth& sensor_truth,
-                    const eval::EvalParams& params);
+void scoreEstimator(EstimatorResult& result, const TruthStream& truth, const ImuStream& imu,
+                    const sim::SensorTruth& sensor_truth, const eval::EvalParams& params);
+
+/// The batch ellipsoid fit (the baseline the paper argues against) on the hand-held window
+/// (truth phase == handheld), scored like an estimator's final calibration with W^ = A^-1, V^ = b.
+struct EllipsoidBaseline {
+  std::size_t points = 0;       ///< magnetometer readings in the window
+  EllipsoidFitResult fit;       ///< refused fits keep their reason in fit.refusal
+  std::optional<eval::CalibrationScore> calibration;  ///< over the whole run, when fit.ok
+};
+
+/// Fits and scores the baseline; the direction error RMS and sphericity use params' scoring mask.
+EllipsoidBaseline fitEllipsoidBaseline(const TruthStream& truth, const ImuStream& imu,
+                                       const sim::SensorTruth& sensor_truth, const eval::EvalParams& params);
 
 struct RunResult {
   std::filesystem::path folder;                ///< the committed run folder
   std::filesystem::path summary;               ///< its summary.md
   std::vector<std::filesystem::path> plots;    ///< its PNGs
   std::vector<EstimatorResult> estimators;     ///< in scenario order
+  EllipsoidBaseline ellipsoid;                 ///< the ellipsoid-fit baseline
 };
 
 /// Runs a parsed scenario (seed already chosen) into options.out_dir and prints progress lines.

@@ -16,6 +16,7 @@ struct RunRecord {
   int turns;                                    ///< desk-rotation turns
   const std::vector<EstimatorResult>& estimators;
   std::vector<std::string> plots;               ///< PNG file names in the run folder
+  const EllipsoidBaseline& ellipsoid;           ///< the ellipsoid-fit baseline on the hand-held window
 };
 
 std::string metricsJson(const RunRecord& run);

@@ -1,0 +1,161 @@
+#include "imubench/eval/calibration_metrics.hpp"
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+
+namespace imubench::eval {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+/// Angle between two vectors by atan2(|a x b|, a . b): accurate near 0 and pi, unlike acos.
+double angleRad(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  if (!a.allFinite() || !b.allFinite() || a.isZero(0.0) || b.isZero(0.0)) return kNaN;
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+/// M / cbrt(det M); NaN when det M = 0.
+Eigen::Matrix3d unitDeterminant(const Eigen::Matrix3d& M) {
+  const double det = M.determinant();
+  if (det == 0.0) return Eigen::Matrix3d::Constant(kNaN);
+  return M / std::cbrt(det);
+}
+
+}  // namespace
+
+double fieldDirectionErrorRad(const MagCalibration& estimate, const MagCalibration& truth, const Eigen::Vector3d& h_B) {
+  const Eigen::Vector3d m_uT = truth.W * h_B + truth.V_uT;
+  const auto lu = estimate.W.partialPivLu();
+  if (!std::isfinite(lu.determinant()) || lu.determinant() == 0.0) return kNaN;
+  return angleRad(lu.solve(m_uT - estimate.V_uT), h_B);
+}
+
+std::vector<double> fieldDirectionErrorsDeg(std::span<const MagCalibration> estimates, const MagCalibration& truth,
+                                            std::span<const Eigen::Vector3d> h_B) {
+  const std::size_t n = estimates.size() == 1 ? h_B.size() : std::min(estimates.size(), h_B.size());
+  std::vector<double> error_deg(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const MagCalibration& e = estimates.size() == 1 ? estimates[0] : estimates[k];
+    error_deg[k] = fieldDirectionErrorRad(e, truth, h_B[k]) * kRadToDeg;
+  }
+  return error_deg;
+}
+
+double rmsOverMask(std::span<const double> values, std::span<const std::uint8_t> mask) {
+  const std::size_t n = mask.empty() ? values.size() : std::min(values.size(), mask.size());
+  double sum = 0.0;
+  std::size_t count = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!mask.empty() && mask[k] == 0) continue;
+    sum += values[k] * values[k];
+    ++count;
+  }
+  return count == 0 ? kNaN : std::sqrt(sum / static_cast<double>(count));
+}
+
+double hardIronErrorUt(const Eigen::Vector3d& V_hat_uT, const Eigen::Vector3d& V_uT) { return (V_hat_uT - V_uT).norm(); }
+
+double softIronErrorScaleFree(const Eigen::Matrix3d& W_hat, const Eigen::Matrix3d& W) {
+  return (unitDeterminant(W_hat) - unitDeterminant(W)).norm();
+}
+
+double softIronShapeError(const Eigen::Matrix3d& W_hat, const Eigen::Matrix3d& W) {
+  return softIronErrorScaleFree(W_hat * W_hat.transpose(), W * W.transpose());
+}
+
+Sphericity sphericity(std::span<const Eigen::Vector3d> h_uT) {
+  std::vector<double> norms;
+  norms.reserve(h_uT.size());
+  for (const auto& h : h_uT) {
+    if (h.allFinite()) norms.push_back(h.norm());
+  }
+  Sphericity s;
+  s.count = norms.size();
+  if (norms.empty()) return s;
+  double sum = 0.0;
+  for (double r : norms) sum += r;
+  s.mean_norm_uT = sum / static_cast<double>(norms.size());
+  double sum_sq = 0.0, max_dev = 0.0;
+  for (double r : norms) {
+    const double d = r - s.mean_norm_uT;
+    sum_sq += d * d;
+    max_dev = std::max(max_dev, std::abs(d));
+  }
+  s.std_rel = std::sqrt(sum_sq / static_cast<double>(norms.size())) / s.mean_norm_uT;
+  s.max_rel = max_dev / s.mean_norm_uT;
+  return s;
+}
+
+PaperConvergence paperConvergence(std::span<const Eigen::Vector3d> m_uT, const MagCalibration& final_estimate,
+                                  std::span<const double> field_norm_uT) {
+  PaperConvergence c;
+  std::vector<Eigen::Vector3d> h_wv;
+  h_wv.reserve(m_uT.size());
+  const auto lu = final_estimate.W.partialPivLu();
+  for (const auto& m : m_uT) h_wv.push_back(lu.solve(m - final_estimate.V_uT));
+  const Sphericity s = sphericity(h_wv);
+  if (s.count == 0) return c;
+  c.mean_norm_uT = s.mean_norm_uT;
+  c.std_norm_uT = s.std_rel * s.mean_norm_uT;
+  c.level_uT = c.mean_norm_uT + c.std_norm_uT;
+  int start_side = 0;  // +1: started above the level, -1: below
+  for (std::size_t k = 0; k < field_norm_uT.size(); ++k) {
+    const double r = field_norm_uT[k];
+    if (!std::isfinite(r) || r <= 0.0) continue;
+    const int side = r > c.level_uT ? 1 : (r < c.level_uT ? -1 : 0);
+    if (start_side == 0 && side != 0) {
+      start_side = side;
+      continue;
+    }
+    // on the level, or across it from the starting side
+    if (side != start_side || side == 0) {
+      c.samples = static_cast<double>(k + 1);
+      return c;
+    }
+  }
+  return c;
+}
+
+Convergence convergenceBelow(std::span<const double> t_s, std::span<const double> values, double threshold) {
+  const std::size_t n = std::min(t_s.size(), values.size());
+  std::size_t k = n;  // the stay below starts at k; n means it never starts
+  while (k > 0 && values[k - 1] < threshold) --k;
+  Convergence c;
+  if (k == n) return c;
+  c.samples = static_cast<double>(k);
+  c.time_s = t_s[k] - t_s[0];
+  return c;
+}
+
+CalibrationScore scoreCalibration(std::span<const double> t_s, std::span<const MagCalibration> estimates,
+                                  const MagCalibration& truth, std::span<const Eigen::Vector3d> h_B,
+                                  std::span<const Eigen::Vector3d> m_uT, std::span<const double> field_norm_uT,
+                                  std::span<const std::uint8_t> mask) {
+  CalibrationScore s;
+  if (estimates.empty()) return s;
+  const MagCalibration& final_estimate = estimates.back();
+  s.direction_error_deg = fieldDirectionErrorsDeg(estimates, truth, h_B);
+  s.direction_error_rmse_deg = rmsOverMask(s.direction_error_deg, mask);
+  s.hard_iron_error_uT = hardIronErrorUt(final_estimate.V_uT, truth.V_uT);
+  s.soft_iron_error_scale_free = softIronErrorScaleFree(final_estimate.W, truth.W);
+  s.soft_iron_shape_error = softIronShapeError(final_estimate.W, truth.W);
+  std::vector<Eigen::Vector3d> raw, corrected;
+  const auto lu = final_estimate.W.partialPivLu();
+  for (std::size_t k = 0; k < m_uT.size(); ++k) {
+    if (!mask.empty() && (k >= mask.size() || mask[k] == 0)) continue;
+    raw.push_back(m_uT[k]);
+    corrected.push_back(lu.solve(m_uT[k] - final_estimate.V_uT));
+  }
+  s.raw = sphericity(raw);
+  s.calibrated = sphericity(corrected);
+  if (!field_norm_uT.empty()) s.paper_convergence = paperConvergence(m_uT, final_estimate, field_norm_uT);
+  s.below_1deg = convergenceBelow(t_s, s.direction_error_deg, 1.0);
+  s.below_2deg = convergenceBelow(t_s, s.direction_error_deg, 2.0);
+  s.below_5deg = convergenceBelow(t_s, s.direction_error_deg, 5.0);
+  return s;
+}
+
+}  // namespace imubench::eval

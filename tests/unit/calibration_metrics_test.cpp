@@ -1,0 +1,195 @@
+// Calibration metrics (evaluation.md, "Magnetometer calibration") on hand-worked cases.
+
+#include "imubench/eval/calibration_metrics.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+namespace imubench::eval {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+Eigen::Matrix3d rotZ(double angle_rad) { return Eigen::AngleAxisd(angle_rad, Eigen::Vector3d::UnitZ()).matrix(); }
+
+TEST(FieldDirectionError, ARotatedSoftIronEstimateGivesItsAngle) {
+  const MagCalibration truth;  // W = I, V = 0
+  const MagCalibration estimate{rotZ(10 * kDeg), Eigen::Vector3d::Zero()};
+  // W^^-1 h = Rz(-10 deg) h: 10 deg off for a horizontal field, 0 for one along the axis
+  EXPECT_NEAR(fieldDirectionErrorRad(estimate, truth, {50, 0, 0}), 10 * kDeg, 1e-12);
+  EXPECT_NEAR(fieldDirectionErrorRad(estimate, truth, {0, 0, 50}), 0.0, 1e-12);
+}
+
+TEST(FieldDirectionError, AHardIronErrorTiltsTheFieldByItsAngle) {
+  const MagCalibration truth{Eigen::Matrix3d::Identity(), {3, 4, 0}};
+  // V^ - V = (0, -50 tan 10deg, 0): the corrected field (50, 50 tan 10deg, 0) is 10 deg off (50, 0, 0)
+  const MagCalibration estimate{Eigen::Matrix3d::Identity(), {3, 4 - 50 * std::tan(10 * kDeg), 0}};
+  EXPECT_NEAR(fieldDirectionErrorRad(estimate, truth, {50, 0, 0}), 10 * kDeg, 1e-12);
+  EXPECT_NEAR(fieldDirectionErrorRad(truth, truth, {20, -30, 40}), 0.0, 1e-12);
+}
+
+TEST(FieldDirectionError, ScaleOfTheEstimateDoesNotMatter) {
+  const MagCalibration truth{Eigen::Vector3d(1.2, 0.9, 1.0).asDiagonal(), {10, -5, 3}};
+  const MagCalibration estimate{2.0 * truth.W, truth.V_uT};
+  EXPECT_NEAR(fieldDirectionErrorRad(estimate, truth, {20, -30, 40}), 0.0, 1e-12);
+}
+
+TEST(FieldDirectionError, SingularOrNaNEstimateGivesNaN) {
+  const MagCalibration truth;
+  EXPECT_TRUE(std::isnan(fieldDirectionErrorRad({Eigen::Matrix3d::Zero(), Eigen::Vector3d::Zero()}, truth, {1, 0, 0})));
+  EXPECT_TRUE(std::isnan(
+      fieldDirectionErrorRad({Eigen::Matrix3d::Identity(), Eigen::Vector3d::Constant(kNaN)}, truth, {1, 0, 0})));
+}
+
+TEST(FieldDirectionError, SeriesInDegreesAndOneEstimateForAll) {
+  const MagCalibration truth;
+  const std::vector<MagCalibration> estimates = {{rotZ(10 * kDeg), Eigen::Vector3d::Zero()},
+                                                 {rotZ(-20 * kDeg), Eigen::Vector3d::Zero()}};
+  const std::vector<Eigen::Vector3d> h = {{50, 0, 0}, {0, 50, 0}};
+  const auto e = fieldDirectionErrorsDeg(estimates, truth, h);
+  ASSERT_EQ(e.size(), 2u);
+  EXPECT_NEAR(e[0], 10.0, 1e-10);
+  EXPECT_NEAR(e[1], 20.0, 1e-10);
+  const auto one = fieldDirectionErrorsDeg(std::span(estimates).first(1), truth, h);
+  ASSERT_EQ(one.size(), 2u);
+  EXPECT_NEAR(one[1], 10.0, 1e-10);
+}
+
+TEST(RmsOverMask, ScoresTheMaskedValuesAndPropagatesNaN) {
+  const std::vector<double> v = {100, 3, 4};
+  const std::vector<std::uint8_t> mask = {0, 1, 1};
+  EXPECT_NEAR(rmsOverMask(v, mask), std::sqrt(12.5), 1e-12);
+  EXPECT_NEAR(rmsOverMask(std::vector<double>{3, 4}), std::sqrt(12.5), 1e-12);
+  EXPECT_TRUE(std::isnan(rmsOverMask(std::vector<double>{1, kNaN})));
+  EXPECT_TRUE(std::isnan(rmsOverMask(v, std::vector<std::uint8_t>{0, 0, 0})));
+}
+
+TEST(HardIronError, IsTheNormOfTheOffset) { EXPECT_DOUBLE_EQ(hardIronErrorUt({13, 24, -7}, {10, 20, -7}), 5.0); }
+
+TEST(SoftIronError, ARotationOnlyEstimateHasZeroShapeErrorButNotZeroScaleFreeError) {
+  const Eigen::Matrix3d R = rotZ(90 * kDeg);
+  // R - I = [[-1, -1, 0], [1, -1, 0], [0, 0, 0]]: Frobenius norm 2
+  EXPECT_NEAR(softIronErrorScaleFree(R, Eigen::Matrix3d::Identity()), 2.0, 1e-12);
+  EXPECT_NEAR(softIronShapeError(R, Eigen::Matrix3d::Identity()), 0.0, 1e-12);
+  // any W^ = W U with U a rotation: shape error 0
+  const Eigen::Matrix3d W{{1.1, 0.2, 0.0}, {0.0, 0.9, 0.1}, {0.05, 0.0, 1.0}};
+  EXPECT_NEAR(softIronShapeError(W * rotZ(0.3), W), 0.0, 1e-12);
+}
+
+TEST(SoftIronError, IsBlindToScaleAndSeesShape) {
+  EXPECT_NEAR(softIronErrorScaleFree(2.0 * Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Identity()), 0.0, 1e-12);
+  EXPECT_NEAR(softIronShapeError(3.0 * Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Identity()), 0.0, 1e-12);
+  // W = diag(2, 1, 1), det 2; W^ = I: |I - diag(2, 1, 1) / 2^(1/3)|_F
+  const Eigen::Matrix3d W = Eigen::Vector3d(2, 1, 1).asDiagonal();
+  const double c = std::cbrt(2.0);
+  EXPECT_NEAR(softIronErrorScaleFree(Eigen::Matrix3d::Identity(), W),
+              std::sqrt(std::pow(1 - 2 / c, 2) + 2 * std::pow(1 - 1 / c, 2)), 1e-12);
+  // shape: S = diag(4, 1, 1), det 4
+  const double c4 = std::cbrt(4.0);
+  EXPECT_NEAR(softIronShapeError(Eigen::Matrix3d::Identity(), W),
+              std::sqrt(std::pow(1 - 4 / c4, 2) + 2 * std::pow(1 - 1 / c4, 2)), 1e-12);
+  EXPECT_TRUE(std::isnan(softIronErrorScaleFree(Eigen::Matrix3d::Zero(), W)));
+}
+
+TEST(Sphericity, StdAndMaxRelativeToTheMean) {
+  // norms 8, 10, 12: mean 10, population std sqrt(8/3), max deviation 2; the NaN vector is skipped
+  const std::vector<Eigen::Vector3d> h = {{8, 0, 0}, {0, 6, 8}, {0, 0, -12}, {kNaN, 0, 0}};
+  const Sphericity s = sphericity(h);
+  EXPECT_EQ(s.count, 3u);
+  EXPECT_NEAR(s.mean_norm_uT, 10.0, 1e-12);
+  EXPECT_NEAR(s.std_rel, std::sqrt(8.0 / 3.0) / 10.0, 1e-12);
+  EXPECT_NEAR(s.max_rel, 0.2, 1e-12);
+  EXPECT_TRUE(std::isnan(sphericity({}).mean_norm_uT));
+}
+
+class PaperConvergenceTest : public ::testing::Test {
+ protected:
+  // |h| alternates 49 and 51 through W = diag(2, 1, 1), V = (10, 0, 0): mean 50, std 1, level 51
+  PaperConvergenceTest() {
+    for (int k = 0; k < 10; ++k) {
+      const Eigen::Vector3d h = k % 2 == 0 ? Eigen::Vector3d(49, 0, 0) : Eigen::Vector3d(0, 0, 51);
+      m_.push_back(calibration_.W * h + calibration_.V_uT);
+    }
+  }
+  MagCalibration calibration_{Eigen::Vector3d(2, 1, 1).asDiagonal(), {10, 0, 0}};
+  std::vector<Eigen::Vector3d> m_;
+};
+
+TEST_F(PaperConvergenceTest, CountsSamplesUntilTheNormFirstReachesTheLevelFromAbove) {
+  // the leading 0 (no field yet) is counted but is no value; 50.9 at the 7th sample is the first <= 51
+  const std::vector<double> norm = {0, 80, 70, 60, 52, 51.5, 50.9, 50, 51.2};
+  const PaperConvergence c = paperConvergence(m_, calibration_, norm);
+  EXPECT_NEAR(c.mean_norm_uT, 50.0, 1e-12);
+  EXPECT_NEAR(c.std_norm_uT, 1.0, 1e-12);
+  EXPECT_NEAR(c.level_uT, 51.0, 1e-12);
+  EXPECT_EQ(c.samples, 7.0);
+}
+
+TEST_F(PaperConvergenceTest, FromBelowAndNever) {
+  EXPECT_EQ(paperConvergence(m_, calibration_, std::vector<double>{30, 40, 50, 51.5, 52}).samples, 4.0);
+  EXPECT_TRUE(std::isnan(paperConvergence(m_, calibration_, std::vector<double>{80, 70, 60}).samples));
+}
+
+TEST(ConvergenceBelow, FirstSampleFromWhichTheSeriesStaysBelow) {
+  const std::vector<double> t = {0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6};
+  const std::vector<double> e = {5, 3, 0.5, 2, 0.9, 0.8, 0.7};
+  auto c = convergenceBelow(t, e, 1.0);
+  EXPECT_EQ(c.samples, 4.0);
+  EXPECT_DOUBLE_EQ(c.time_s, 0.4);
+  EXPECT_EQ(convergenceBelow(t, e, 2.5).samples, 2.0);
+  EXPECT_EQ(convergenceBelow(t, e, 5.0).samples, 1.0);  // 5 is not below 5
+  EXPECT_EQ(convergenceBelow(t, e, 6.0).samples, 0.0);
+  c = convergenceBelow(t, e, 0.6);  // the last value is above: never
+  EXPECT_TRUE(std::isnan(c.samples));
+  EXPECT_TRUE(std::isnan(c.time_s));
+  // NaN is not below
+  EXPECT_EQ(convergenceBelow(std::vector<double>{0, 1, 2}, std::vector<double>{0.5, kNaN, 0.5}, 1.0).samples, 2.0);
+}
+
+TEST(ScoreCalibration, FinalEstimateFiguresAndPerSampleErrors) {
+  const MagCalibration truth{Eigen::Vector3d(1.1, 0.9, 1.0).asDiagonal(), {10, -5, 3}};
+  // an uncalibrated first estimate, then the truth
+  const std::vector<MagCalibration> estimates = {MagCalibration{}, truth};
+  const std::vector<Eigen::Vector3d> h = {{50, 0, 0}, {0, 50, 0}};
+  const std::vector<Eigen::Vector3d> m = {{65, -5, 3}, {10, 40, 3}};  // W h + V
+  const std::vector<double> t = {0.0, 0.01};
+  const CalibrationScore c = scoreCalibration(t, estimates, truth, h, m, {}, std::vector<std::uint8_t>{0, 1});
+  ASSERT_EQ(c.direction_error_deg.size(), 2u);
+  // (65, -5, 3) against (50, 0, 0): atan(sqrt(34) / 65) = 5.13 deg
+  EXPECT_NEAR(c.direction_error_deg[0], std::atan(std::sqrt(34.0) / 65.0) / kDeg, 1e-10);
+  EXPECT_NEAR(c.direction_error_deg[1], 0.0, 1e-10);
+  EXPECT_NEAR(c.direction_error_rmse_deg, 0.0, 1e-10);  // the first sample is masked out
+  EXPECT_NEAR(c.hard_iron_error_uT, 0.0, 1e-12);
+  EXPECT_NEAR(c.soft_iron_error_scale_free, 0.0, 1e-12);
+  EXPECT_NEAR(c.soft_iron_shape_error, 0.0, 1e-12);
+  // over the mask: one reading, so no spread
+  EXPECT_EQ(c.raw.count, 1u);
+  EXPECT_NEAR(c.raw.mean_norm_uT, std::sqrt(1709.0), 1e-12);
+  EXPECT_NEAR(c.calibrated.mean_norm_uT, 50.0, 1e-12);
+  EXPECT_NEAR(c.calibrated.std_rel, 0.0, 1e-12);
+  EXPECT_TRUE(std::isnan(c.paper_convergence.samples));  // no field_norm series
+  EXPECT_EQ(c.below_5deg.samples, 1.0);
+  EXPECT_DOUBLE_EQ(c.below_5deg.time_s, 0.01);
+  EXPECT_EQ(c.below_1deg.samples, 1.0);
+}
+
+TEST(ScoreCalibration, RawSphericityOfTwoReadings) {
+  const MagCalibration truth{Eigen::Vector3d(1.1, 0.9, 1.0).asDiagonal(), {10, -5, 3}};
+  const std::vector<Eigen::Vector3d> h = {{50, 0, 0}, {0, 50, 0}};
+  const std::vector<Eigen::Vector3d> m = {{65, -5, 3}, {10, 40, 3}};
+  const std::vector<double> t = {0.0, 0.01};
+  const CalibrationScore c = scoreCalibration(t, std::span(&truth, 1), truth, h, m, {});
+  // two norms a, b: mean (a + b) / 2, population std |a - b| / 2
+  const double a = std::sqrt(4259.0), b = std::sqrt(1709.0);
+  EXPECT_NEAR(c.raw.std_rel, (a - b) / (a + b), 1e-12);
+  EXPECT_NEAR(c.raw.max_rel, (a - b) / (a + b), 1e-12);
+  EXPECT_NEAR(c.calibrated.std_rel, 0.0, 1e-12);
+  EXPECT_EQ(c.below_1deg.samples, 0.0);  // a single exact estimate is converged from the start
+}
+
+}  // namespace
+}  // namespace imubench::eval
