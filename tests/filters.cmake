@@ -25,3 +25,7 @@ endif()
 # zero heap allocations per step, for every registered estimator
 imubench_add_test(no_allocation_test
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/properties/no_allocation_test.cpp LIBS imubench::estimator)
+
+# the *_ellipsoid baselines: a fixed calibration that inverts the distortion exactly
+imubench_add_test(fixed_calibration_test
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/fixed_calibration_test.cpp LIBS imubench::estimator)

@@ -57,8 +57,9 @@ Eigen::Vector4d madgwickGradient(const Eigen::Quaterniond& q_WB, const Eigen::Ve
   return grad;
 }
 
-MadgwickEstimator::MadgwickEstimator(const MadgwickParams& params, MagInput mag_input)
-    : params_(params), mag_input_(mag_input) {}
+MadgwickEstimator::MadgwickEstimator(const MadgwickParams& params, MagInput mag_input,
+                                     const FixedMagCalibration& calibration)
+    : params_(params), mag_input_(mag_input), calibration_(calibration) {}
 
 void MadgwickEstimator::reset() {
   state_ = MadgwickState{};
@@ -66,7 +67,8 @@ void MadgwickEstimator::reset() {
 }
 
 void MadgwickEstimator::step(const ImuSample& sample, double dt_s) {
-  const Eigen::Vector3d* m_B = mag_input_ == MagInput::kNone ? nullptr : &sample.mag_B;
+  Eigen::Vector3d corrected_B;
+  const Eigen::Vector3d* m_B = selectMagInput(mag_input_, calibration_, sample.mag_B, corrected_B);
   if (initializeOnFirstSample(params_.initial_attitude, sample.acc_B, m_B,
                               params_.declination_rad, state_.initialized, state_.q_WB)) {
     return;

@@ -24,8 +24,12 @@ ComplementaryCoeffs fixedGainCoeffs(const MahonyParams& p, MagInput mag_input) {
 
 }  // namespace
 
-MahonyEstimator::MahonyEstimator(const MahonyParams& params, MagInput mag_input)
-    : params_(params), mag_input_(mag_input), coeffs_(fixedGainCoeffs(params, mag_input)) {}
+MahonyEstimator::MahonyEstimator(const MahonyParams& params, MagInput mag_input,
+                                 const FixedMagCalibration& calibration)
+    : params_(params),
+      mag_input_(mag_input),
+      calibration_(calibration),
+      coeffs_(fixedGainCoeffs(params, mag_input)) {}
 
 void MahonyEstimator::reset() {
   state_ = ComplementaryState{};
@@ -33,7 +37,8 @@ void MahonyEstimator::reset() {
 }
 
 void MahonyEstimator::step(const ImuSample& sample, double dt_s) {
-  const Eigen::Vector3d* m_B = mag_input_ == MagInput::kNone ? nullptr : &sample.mag_B;
+  Eigen::Vector3d corrected_B;
+  const Eigen::Vector3d* m_B = selectMagInput(mag_input_, calibration_, sample.mag_B, corrected_B);
   if (initializeOnFirstSample(params_.initial_attitude, sample.acc_B, m_B,
                               params_.declination_rad, state_.initialized, state_.q_WB)) {
     return;

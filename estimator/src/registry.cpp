@@ -12,6 +12,8 @@ const std::vector<std::pair<const char*, EstimatorType>>& estimatorTypes() {
       {"mahony9_raw", EstimatorType::kMahony9Raw},
       {"madgwick6", EstimatorType::kMadgwick6},
       {"madgwick9_raw", EstimatorType::kMadgwick9Raw},
+      {"mahony9_ellipsoid", EstimatorType::kMahony9Ellipsoid},
+      {"madgwick9_ellipsoid", EstimatorType::kMadgwick9Ellipsoid},
   };
   return kTypes;
 }
@@ -34,6 +36,10 @@ bool usesMagnetometer(EstimatorType type) {
   return type != EstimatorType::kMahony6 && type != EstimatorType::kMadgwick6;
 }
 
+bool usesFixedCalibration(EstimatorType type) {
+  return type == EstimatorType::kMahony9Ellipsoid || type == EstimatorType::kMadgwick9Ellipsoid;
+}
+
 void EstimatorSpec::validate(const std::string& path, std::vector<std::string>& errors) const {
   const bool name_ok = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
     return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_' || c == '-';
@@ -53,6 +59,10 @@ std::unique_ptr<Estimator> makeEstimator(const EstimatorSpec& spec) {
       return std::make_unique<MadgwickEstimator>(spec.madgwick, MagInput::kNone);
     case EstimatorType::kMadgwick9Raw:
       return std::make_unique<MadgwickEstimator>(spec.madgwick, MagInput::kRaw);
+    case EstimatorType::kMahony9Ellipsoid:
+      return std::make_unique<MahonyEstimator>(spec.mahony, MagInput::kEllipsoid, spec.mag_calibration);
+    case EstimatorType::kMadgwick9Ellipsoid:
+      return std::make_unique<MadgwickEstimator>(spec.madgwick, MagInput::kEllipsoid, spec.mag_calibration);
   }
   return nullptr;
 }

@@ -33,9 +33,32 @@ void visitInitialAttitude(V& v, InitialAttitude& member) {
 
 /// Which magnetometer input a baseline filter uses.
 enum class MagInput {
-  kNone,  ///< six-axis
-  kRaw,   ///< the raw reading m~, uncalibrated
+  kNone,       ///< six-axis
+  kRaw,        ///< the raw reading m~, uncalibrated
+  kEllipsoid,  ///< m~ corrected by a fixed calibration (FixedMagCalibration)
 };
+
+/// A calibration fixed before the run, h^ = A (m~ - b): the stand-in for a module calibrated once
+/// at the factory (here: the ellipsoid fit's A and b). Identity and zero: h^ = m~.
+struct FixedMagCalibration {
+  Eigen::Matrix3d correction = Eigen::Matrix3d::Identity();  ///< A ~ W^-1 (-)
+  Eigen::Vector3d hard_iron_uT = Eigen::Vector3d::Zero();    ///< b ~ V (uT)
+
+  /// h^ = A (m~ - b) (uT).
+  Eigen::Vector3d apply(const Eigen::Vector3d& m_B_uT) const { return correction * (m_B_uT - hard_iron_uT); }
+};
+
+/// The field a baseline filter reads this step: nullptr (kNone), the raw m~ (kRaw), or the
+/// corrected field written into corrected_B (kEllipsoid).
+inline const Eigen::Vector3d* selectMagInput(MagInput mag_input, const FixedMagCalibration& calibration,
+                                             const Eigen::Vector3d& mag_B, Eigen::Vector3d& corrected_B) {
+  switch (mag_input) {
+    case MagInput::kNone: return nullptr;
+    case MagInput::kRaw: return &mag_B;
+    case MagInput::kEllipsoid: corrected_B = calibration.apply(mag_B); return &corrected_B;
+  }
+  return nullptr;
+}
 
 /// Shortest acceleration or field norm a filter still takes a direction from (m/s^2 or uT).
 inline constexpr double kMinDirectionNorm = 1e-6;

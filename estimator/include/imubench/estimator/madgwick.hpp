@@ -1,6 +1,7 @@
 #pragma once
 // Madgwick's gradient-descent orientation filter (Madgwick, Harrison, Vaidyanathan, ICORR 2011),
-// written for ENU: the baselines `madgwick6` and `madgwick9_raw`.
+// written for ENU: the baselines `madgwick6`, `madgwick9_raw` and `madgwick9_ellipsoid` (m~ replaced
+// by the fixed calibration's h^ = A (m~ - b), FixedMagCalibration).
 //
 // State: q = q_WB = (w, x, y, z), ENU. Objective for a reference direction d_W and a measured
 // unit direction s_B, with R(q) in its polynomial form (exact for unit q):
@@ -73,7 +74,8 @@ struct MadgwickDiagnostics {
 
 class MadgwickEstimator final : public Estimator {
  public:
-  MadgwickEstimator(const MadgwickParams& params, MagInput mag_input);
+  /// calibration is used only with MagInput::kEllipsoid.
+  MadgwickEstimator(const MadgwickParams& params, MagInput mag_input, const FixedMagCalibration& calibration = {});
 
   void reset() override;
   void step(const ImuSample& sample, double dt_s) override;
@@ -87,6 +89,7 @@ class MadgwickEstimator final : public Estimator {
  private:
   MadgwickParams params_;
   MagInput mag_input_;
+  FixedMagCalibration calibration_;
   MadgwickState state_;
   MadgwickDiagnostics diag_;
 };

@@ -1,6 +1,7 @@
 #pragma once
 // Fixed-gain Mahony/Euston explicit complementary filter: the baselines `mahony6` (no
-// magnetometer) and `mahony9_raw` (raw, uncalibrated magnetometer).
+// magnetometer), `mahony9_raw` (raw, uncalibrated magnetometer) and `mahony9_ellipsoid` (the
+// magnetometer corrected by a fixed calibration h^ = A (m~ - b), FixedMagCalibration).
 //
 // State: q_WB (ENU), error integrals I_a, I_m (complementary.hpp). Model: the complementary core
 // with no trust functions (λ_a = λ_m = 0, so ξ = 1) and one gain pair for both directions:
@@ -36,7 +37,8 @@ struct MahonyParams {
 
 class MahonyEstimator final : public Estimator {
  public:
-  MahonyEstimator(const MahonyParams& params, MagInput mag_input);
+  /// calibration is used only with MagInput::kEllipsoid.
+  MahonyEstimator(const MahonyParams& params, MagInput mag_input, const FixedMagCalibration& calibration = {});
 
   void reset() override;
   void step(const ImuSample& sample, double dt_s) override;
@@ -51,6 +53,7 @@ class MahonyEstimator final : public Estimator {
  private:
   MahonyParams params_;
   MagInput mag_input_;
+  FixedMagCalibration calibration_;
   ComplementaryCoeffs coeffs_;
   ComplementaryState state_;
   ComplementaryDiagnostics diag_;
