@@ -5,6 +5,7 @@ add_library(imubench_metrics
   src/stop_deviation.cpp
   src/statistics.cpp
   src/score.cpp
+  src/phase_split.cpp
   src/allan.cpp
   src/calibration_metrics.cpp)
 add_library(imubench::metrics ALIAS imubench_metrics)

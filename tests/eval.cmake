@@ -11,3 +11,6 @@ imubench_add_test(plot_test
 imubench_add_test(score_metrics_test
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/score_metrics_test.cpp
   LIBS imubench::metrics)
+imubench_add_test(phase_split_test
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/phase_split_test.cpp
+  LIBS imubench::metrics)

@@ -1,0 +1,86 @@
+// splitByFreeAcceleration(): inclination RMSE and peak inside and outside the free-acceleration
+// phases, after the warm-up, against hand-worked values.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "imubench/core/params.hpp"
+#include "imubench/eval/phase_split.hpp"
+
+namespace imubench::eval {
+namespace {
+
+/// 4 Hz (exact sample times), t = 0 .. 10 s: rest [0, 2), pause [2, 4), free acceleration [4, 8),
+/// pause [8, 10]. The estimate is tilted about body x by 30 deg in the rest (the warm-up), 2 deg
+/// in the free acceleration (4 deg at t = 5 s) and 1 deg in the pauses; the truth yaws.
+struct Streams {
+  TruthStream truth;
+  std::vector<Eigen::Quaterniond> q_est;
+};
+
+Streams makeRun(bool with_free_acceleration) {
+  constexpr double kDt = 0.25;
+  Streams run;
+  for (int k = 0; k * kDt <= 10.0; ++k) {
+    TruthSample s;
+    s.t_s = k * kDt;
+    s.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(0.2 * s.t_s, Eigen::Vector3d::UnitZ()));
+    double tilt_deg = 1.0;
+    s.phase = Phase::kPause;
+    if (s.t_s < 2.0) {
+      s.phase = Phase::kRest;
+      tilt_deg = 30.0;
+    } else if (s.t_s >= 4.0 && s.t_s < 8.0) {
+      s.phase = with_free_acceleration ? Phase::kFreeAcceleration : Phase::kTurntable;
+      tilt_deg = k == 20 ? 4.0 : 2.0;
+    }
+    run.truth.push_back(s);
+    run.q_est.push_back(s.q_WB * Eigen::AngleAxisd(tilt_deg * kDegToRad, Eigen::Vector3d::UnitX()));
+  }
+  return run;
+}
+
+TEST(FreeAccelerationSplit, InsideAndOutsideAfterTheWarmup) {
+  const Streams run = makeRun(true);
+  const FreeAccelerationSplit split = splitByFreeAcceleration(run.truth, run.q_est, 2.0);
+  // inside: 16 samples (4 .. 7.75 s), one at 4 deg, 15 at 2 deg
+  EXPECT_EQ(split.inside.samples_scored, 16u);
+  EXPECT_NEAR(split.inside.inclination_rmse_deg, std::sqrt((16.0 + 15.0 * 4.0) / 16.0), 1e-9);
+  EXPECT_NEAR(split.inside.inclination_max_deg, 4.0, 1e-9);
+  // outside: 8 samples in [2, 4) and 9 in [8, 10], all 1 deg; the 30 deg warm-up is not scored
+  EXPECT_EQ(split.outside.samples_scored, 17u);
+  EXPECT_NEAR(split.outside.inclination_rmse_deg, 1.0, 1e-9);
+  EXPECT_NEAR(split.outside.inclination_max_deg, 1.0, 1e-9);
+  EXPECT_NEAR(split.outside.heading_rmse_deg, 0.0, 1e-6);
+}
+
+TEST(FreeAccelerationSplit, WarmupAppliesInsideToo) {
+  const Streams run = makeRun(true);
+  const FreeAccelerationSplit split = splitByFreeAcceleration(run.truth, run.q_est, 5.0);
+  // inside: 12 samples (5 .. 7.75 s), the 4 deg one at t = 5 s included; outside: [8, 10] only
+  EXPECT_EQ(split.inside.samples_scored, 12u);
+  EXPECT_NEAR(split.inside.inclination_rmse_deg, std::sqrt((16.0 + 11.0 * 4.0) / 12.0), 1e-9);
+  EXPECT_EQ(split.outside.samples_scored, 9u);
+}
+
+TEST(FreeAccelerationSplit, NoFreeAccelerationScoresNothingInside) {
+  const Streams run = makeRun(false);
+  const FreeAccelerationSplit split = splitByFreeAcceleration(run.truth, run.q_est, 2.0);
+  EXPECT_EQ(split.inside.samples_scored, 0u);
+  EXPECT_TRUE(std::isnan(split.inside.inclination_rmse_deg));
+  EXPECT_EQ(split.outside.samples_scored, 33u);
+}
+
+TEST(FreeAccelerationSplit, ShorterEstimateRules) {
+  const Streams run = makeRun(true);
+  const std::vector<Eigen::Quaterniond> first(run.q_est.begin(), run.q_est.begin() + 24);  // t < 6 s
+  const FreeAccelerationSplit split = splitByFreeAcceleration(run.truth, first, 2.0);
+  EXPECT_EQ(split.inside.samples_scored, 8u);
+  EXPECT_NEAR(split.inside.inclination_rmse_deg, std::sqrt((16.0 + 7.0 * 4.0) / 8.0), 1e-9);
+  EXPECT_EQ(split.outside.samples_scored, 8u);
+}
+
+}  // namespace
+}  // namespace imubench::eval
