@@ -44,6 +44,10 @@ estimators:
   - {name: mahony9_raw, type: mahony9_raw, params: {declination_deg: -7}}
   - {name: madgwick6, type: madgwick6}
   - {name: madgwick9_raw, type: madgwick9_raw, params: {declination_deg: -7}}
+  # fixed-gain filters fed h^ = A (m~ - b) from the ellipsoid fit on the hand-held window (a module
+  # calibrated once, factory-style); the run fails if that fit refuses
+  - {name: mahony9_ellipsoid, type: mahony9_ellipsoid, params: {declination_deg: -7}}
+  - {name: madgwick9_ellipsoid, type: madgwick9_ellipsoid, params: {declination_deg: -7}}
 
 evaluation:
   warmup_s: 13                                   # RMSE from the put-back on (after the shake)

@@ -8,3 +8,6 @@ imubench_add_test(app_config_test
 imubench_add_test(app_regression_test
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/regression/run_test.cpp
   LIBS imubench_app)
+imubench_add_test(app_free_acceleration_run_test
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/regression/free_acceleration_run_test.cpp
+  LIBS imubench_app)

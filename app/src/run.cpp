@@ -127,6 +127,31 @@ std::vector<eval::Series> channelSeries(const std::vector<EstimatorResult>& resu
   return series;
 }
 
+/// One panel per axis: the gyro-bias estimate (deg/s) of every estimator that exposes
+/// gyro_bias_{x,y,z}_radps next to the true total bias b_g_B. No panels if none does.
+eval::Figure gyroBiasFigure(const std::vector<EstimatorResult>& results, const std::vector<double>& t,
+                            const std::vector<Eigen::Vector3d>& b_g_B_true) {
+  eval::Figure figure;
+  figure.title = "Gyro bias estimate against the true bias";
+  figure.x_label = "time (s)";
+  const char* axes[] = {"x", "y", "z"};
+  for (Eigen::Index i = 0; i < 3; ++i) {
+    const std::string axis = axes[i];
+    std::vector<eval::Series> series =
+        channelSeries(results, t, "gyro_bias_" + axis + "_radps", "b^_g," + axis);
+    if (series.empty()) return {};
+    for (auto& s : series) {
+      for (double& y : s.y) y *= kRadToDeg;
+    }
+    std::vector<double> truth_dps(b_g_B_true.size());
+    for (std::size_t k = 0; k < truth_dps.size(); ++k) truth_dps[k] = b_g_B_true[k](i) * kRadToDeg;
+    series.push_back(lineSeries("true b_g," + axis, t, std::move(truth_dps)));
+    figure.panels.push_back(eval::Panel{"", "b_g," + axis + " (deg/s)", std::move(series), std::nullopt,
+                                        std::nullopt, 0.05});
+  }
+  return figure;
+}
+
 struct Stage {
   std::string name;
   double wall_s;
@@ -182,6 +207,7 @@ void scoreEstimator(EstimatorResult& r, const TruthStream& truth, const ImuStrea
   r.attitude = eval::scoreAttitude(r.q_WB, q_true, mask);
   r.heading_error_signed_rad = eval::signedHeadingErrors(r.q_WB, q_true);
   r.stops = eval::stopDeviation(t, phase, r.heading_error_signed_rad, params);
+  r.free_accel = eval::splitByFreeAcceleration(truth, r.q_WB, params.warmup_s);
 
   const auto calibrated = r.channel("mag_calibrated");
   for (std::size_t k = 0; k < calibrated.size(); ++k) {
@@ -238,6 +264,18 @@ EllipsoidBaseline fitEllipsoidBaseline(const TruthStream& truth, const ImuStream
   return e;
 }
 
+std::vector<EstimatorSpec> withFixedCalibration(std::vector<EstimatorSpec> specs, const EllipsoidFitResult& fit) {
+  for (auto& spec : specs) {
+    if (!usesFixedCalibration(spec.type)) continue;
+    if (!fit.ok) {
+      throw std::runtime_error("estimator " + spec.name + " (type " + estimatorTypeName(spec.type) +
+                               ") needs the ellipsoid fit on the hand-held window, which refused: " + fit.refusal);
+    }
+    spec.mag_calibration = {fit.correction, fit.hard_iron_uT};
+  }
+  return specs;
+}
+
 RunResult runScenario(const Scenario& scenario, const RunOptions& options, std::ostream& progress) {
   const auto run_start = Clock::now();
   std::vector<Stage> stages;
@@ -263,17 +301,7 @@ RunResult runScenario(const Scenario& scenario, const RunOptions& options, std::
   stages.push_back({"measure", secondsSince(t0)});
   progress << "  measure: " << fixed(stages.back().wall_s, 2) << " s\n";
 
-  t0 = Clock::now();
-  const double nominal_dt_s = 1.0 / scenario.simulation.sample_rate_hz;
-  std::vector<EstimatorResult> results(scenario.estimators.size());
-  parallelFor(results.size(), threads, [&](std::size_t i) {
-    results[i] = runEstimator(scenario.estimators[i], imu, nominal_dt_s);
-    scoreEstimator(results[i], truth, imu, sensor_truth, scenario.evaluation);
-  });
-  stages.push_back({"estimate_and_score", secondsSince(t0)});
-  progress << "  estimators: " << results.size() << " on " << std::min<std::size_t>(threads, results.size())
-           << " threads in " << fixed(stages.back().wall_s, 2) << " s\n";
-
+  // the fit first: the *_ellipsoid estimators read the magnetometer through it
   t0 = Clock::now();
   EllipsoidBaseline ellipsoid = fitEllipsoidBaseline(truth, imu, sensor_truth, scenario.evaluation);
   stages.push_back({"ellipsoid_fit", secondsSince(t0)});
@@ -281,6 +309,18 @@ RunResult runScenario(const Scenario& scenario, const RunOptions& options, std::
            << (ellipsoid.fit.ok ? "residual RMS " + fixed(ellipsoid.fit.residual_rms_uT, 3) + " uT"
                                 : "refused: " + ellipsoid.fit.refusal)
            << " in " << fixed(stages.back().wall_s, 3) << " s\n";
+  const std::vector<EstimatorSpec> specs = withFixedCalibration(scenario.estimators, ellipsoid.fit);
+
+  t0 = Clock::now();
+  const double nominal_dt_s = 1.0 / scenario.simulation.sample_rate_hz;
+  std::vector<EstimatorResult> results(specs.size());
+  parallelFor(results.size(), threads, [&](std::size_t i) {
+    results[i] = runEstimator(specs[i], imu, nominal_dt_s);
+    scoreEstimator(results[i], truth, imu, sensor_truth, scenario.evaluation);
+  });
+  stages.push_back({"estimate_and_score", secondsSince(t0)});
+  progress << "  estimators: " << results.size() << " on " << std::min<std::size_t>(threads, results.size())
+           << " threads in " << fixed(stages.back().wall_s, 2) << " s\n";
 
   // files and figures: independent jobs, each writing its own file
   t0 = Clock::now();
@@ -363,6 +403,14 @@ RunResult runScenario(const Scenario& scenario, const RunOptions& options, std::
       jobs.emplace_back([&, trust] {
         std::string error;
         checkPlot(eval::writePlotPng(trust, (dir / "trust.png").string(), &error), "trust.png", error);
+      });
+    }
+    const eval::Figure gyro_bias = gyroBiasFigure(results, t, sensor_truth.gyro_bias_B);
+    if (!gyro_bias.panels.empty()) {
+      plots.push_back("gyro_bias.png");
+      jobs.emplace_back([&, gyro_bias] {
+        std::string error;
+        checkPlot(eval::writePlotPng(gyro_bias, (dir / "gyro_bias.png").string(), &error), "gyro_bias.png", error);
       });
     }
   }

@@ -305,6 +305,10 @@ std::string parametersMarkdown() {
     ParamsDocVisitor visitor("params", est_rows);
     spec.visitParams(visitor);
     md += est_rows.empty() ? std::string("(no parameters)\n") : markdownTable(est_rows);
+    if (usesFixedCalibration(type)) {
+      md += "\nThe magnetometer goes through h^ = A (m~ - b), A and b from the run's ellipsoid fit on the "
+            "hand-held window (not a parameter); if that fit refuses, the run fails.\n";
+    }
   }
   return md;
 }

@@ -142,6 +142,13 @@ std::string metricsJson(const RunRecord& run) {
     if (!e.stops.note.empty()) json.key("stop_deviation_note").string(e.stops.note);
     if (e.calibration) writeCalibration(json, *e.calibration);
     if (!e.channel("mag_calibrated").empty()) json.key("mag_calibrated_time_s").number(e.mag_calibrated_time_s);
+    if (e.free_accel.inside.samples_scored > 0) {
+      json.key("inclination_rmse_free_accel_deg").number(e.free_accel.inside.inclination_rmse_deg);
+      json.key("inclination_max_free_accel_deg").number(e.free_accel.inside.inclination_max_deg);
+      json.key("inclination_rmse_outside_free_accel_deg").number(e.free_accel.outside.inclination_rmse_deg);
+      json.key("inclination_max_outside_free_accel_deg").number(e.free_accel.outside.inclination_max_deg);
+      json.key("samples_free_accel").integer(static_cast<std::int64_t>(e.free_accel.inside.samples_scored));
+    }
     json.endObject();
   }
   json.endObject();
@@ -187,6 +194,20 @@ std::string summaryMarkdown(const RunRecord& run) {
     md += "| `" + e.spec.name + "` | " + fixed(e.attitude.heading_rmse_deg, 3) + "° | " +
           fixed(e.attitude.inclination_rmse_deg, 3) + "° | " + fixed(e.attitude.total_rmse_deg, 3) + "° | " +
           fixed(e.attitude.heading_max_deg, 2) + "° |\n";
+  }
+
+  bool any_free_accel = false;
+  for (const auto& e : run.estimators) any_free_accel = any_free_accel || e.free_accel.inside.samples_scored > 0;
+  if (any_free_accel) {
+    md += "\n## Inclination error under free acceleration (t >= " + fixed(s.evaluation.warmup_s, 1) + " s)\n\n";
+    md += "| estimator | RMSE inside | max inside | RMSE outside | max outside | samples inside |\n"
+          "|---|---|---|---|---|---|\n";
+    for (const auto& e : run.estimators) {
+      const eval::FreeAccelerationSplit& f = e.free_accel;
+      md += "| `" + e.spec.name + "` | " + fixed(f.inside.inclination_rmse_deg, 3) + "° | " +
+            fixed(f.inside.inclination_max_deg, 2) + "° | " + fixed(f.outside.inclination_rmse_deg, 3) + "° | " +
+            fixed(f.outside.inclination_max_deg, 2) + "° | " + std::to_string(f.inside.samples_scored) + " |\n";
+    }
   }
 
   const EllipsoidBaseline& ellipsoid = run.ellipsoid;

@@ -113,7 +113,8 @@ TEST_F(BadInput, UnknownEstimatorTypeListsTheValidNames) {
   const std::string text = replaced(kShortScenario, "type: mahony6}", "type: mahony7}");
   const std::string err = runExpectingBadInput(text);
   EXPECT_NE(err.find(at(text, "mahony7") + "27: estimators[1].type = mahony7: unknown estimator type; must be one of: "
-                     "paper, mahony6, mahony9_raw, madgwick6, madgwick9_raw"),
+                     "paper, mahony6, mahony9_raw, madgwick6, madgwick9_raw, mahony9_ellipsoid, "
+                     "madgwick9_ellipsoid"),
             std::string::npos)
       << err;
 }

@@ -3,10 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <stdexcept>
 #include <string>
 #include <variant>
 #include <vector>
 
+#include "imubench/app/run.hpp"
 #include "imubench/app/scenario.hpp"
 #include "test_support.hpp"
 
@@ -23,7 +25,7 @@ TEST(Scenarios, PaperNineAxisIsTable3) {
   std::vector<std::string> names;
   for (const auto& e : s.estimators) names.push_back(e.name);
   EXPECT_EQ(names, (std::vector<std::string>{"paper", "paper_literal", "mahony6", "mahony9_raw", "madgwick6",
-                                             "madgwick9_raw"}));
+                                             "madgwick9_raw", "mahony9_ellipsoid", "madgwick9_ellipsoid"}));
   EXPECT_EQ(s.estimators[0].type, EstimatorType::kPaper);
   EXPECT_DOUBLE_EQ(s.sensor.gyro.noise_density, 0.007 * kDegToRad);
   EXPECT_EQ(s.sensor.mag.hard_iron, Eigen::Vector3d(25, -40, 15));
@@ -55,6 +57,33 @@ TEST(Scenarios, ReadmeListsEveryParameter) {
   const std::string readme = readFile(kScenarios / "README.md");
   EXPECT_NE(readme.find(parametersMarkdown()), std::string::npos)
       << "scenarios/README.md is stale: regenerate its last section with `imubench params`";
+}
+
+TEST(Scenarios, EllipsoidBaselinesTakeTheFitOrTheRunFails) {
+  const Scenario s = loadScenario(kScenarios / "paper_desk_rotation_9axis.yaml");
+  EllipsoidFitResult fit;
+  fit.ok = true;
+  fit.correction = Eigen::Vector3d(1.1, 0.9, 1.0).asDiagonal();
+  fit.hard_iron_uT = Eigen::Vector3d(25, -40, 15);
+  const auto specs = withFixedCalibration(s.estimators, fit);
+  ASSERT_EQ(specs.size(), s.estimators.size());
+  for (const auto& spec : specs) {
+    const bool fixed = spec.name == "mahony9_ellipsoid" || spec.name == "madgwick9_ellipsoid";
+    EXPECT_EQ(spec.mag_calibration.correction, fixed ? fit.correction : Eigen::Matrix3d::Identity()) << spec.name;
+    EXPECT_EQ(spec.mag_calibration.hard_iron_uT, fixed ? fit.hard_iron_uT : Eigen::Vector3d::Zero()) << spec.name;
+  }
+
+  fit.ok = false;
+  fit.refusal = "planar data";
+  try {
+    withFixedCalibration(s.estimators, fit);
+    ADD_FAILURE() << "a refused fit must fail the run";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("mahony9_ellipsoid"), std::string::npos) << what;
+    EXPECT_NE(what.find("refused: planar data"), std::string::npos) << what;
+  }
+  EXPECT_NO_THROW(withFixedCalibration({s.estimators[0]}, fit));  // no such estimator: nothing needed
 }
 
 }  // namespace

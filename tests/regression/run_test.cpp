@@ -64,7 +64,7 @@ TEST_F(ShortRun, WritesTheDocumentedFiles) {
   const auto names = files(*root_ / "a");
   for (const char* f : {"imu.csv", "truth.csv", "est_paper.csv", "est_mahony6.csv", "est_madgwick9_raw.csv",
                         "metrics.json", "summary.md", "resolved.yaml", "timing.json", "heading_deviation.png",
-                        "euler_paper.png", "field_norm.png", "trust.png"}) {
+                        "euler_paper.png", "field_norm.png", "trust.png", "gyro_bias.png"}) {
     EXPECT_TRUE(names.count(f)) << f;
   }
   const CsvTable truth = readCsv(*root_ / "a" / "truth.csv");

@@ -19,6 +19,7 @@
 #include "imubench/core/streams.hpp"
 #include "imubench/eval/attitude_error.hpp"
 #include "imubench/eval/calibration_metrics.hpp"
+#include "imubench/eval/phase_split.hpp"
 #include "imubench/eval/stop_deviation.hpp"
 #include "imubench/magfit/ellipsoid_fit.hpp"
 #include "imubench/sim/sensor_model.hpp"
@@ -45,6 +46,9 @@ struct EstimatorResult {
   /// (hard_iron_*_uT and soft_iron_rc channels): the per-sample estimates, final figures at the end.
   std::optional<eval::CalibrationScore> calibration;
   double mag_calibrated_time_s = std::numeric_limits<double>::quiet_NaN();  ///< first time the calibration gate was open
+  /// Attitude error inside and outside the free-acceleration phases (t >= warmup_s); reported only
+  /// when free_accel.inside.samples_scored > 0.
+  eval::FreeAccelerationSplit free_accel;
 
   /// One diagnostic channel over the run (empty if the estimator has no such channel).
   std::vector<double> channel(const std::string& name) const;
@@ -72,6 +76,12 @@ struct EllipsoidBaseline {
 /// Fits and scores the baseline; the direction error RMS and sphericity use params' scoring mask.
 EllipsoidBaseline fitEllipsoidBaseline(const TruthStream& truth, const ImuStream& imu,
                                        const sim::SensorTruth& sensor_truth, const eval::EvalParams& params);
+
+/// The specs with the fit's A and b as mag_calibration of every mahony9_ellipsoid /
+/// madgwick9_ellipsoid. [decision] If the fit refused and such an estimator is listed, the run
+/// fails (std::runtime_error naming the estimator and the refusal): it has no calibration to use,
+/// and silently running it raw would report raw figures under its name.
+std::vector<EstimatorSpec> withFixedCalibration(std::vector<EstimatorSpec> specs, const EllipsoidFitResult& fit);
 
 struct RunResult {
   std::filesystem::path folder;                ///< the committed run folder
