@@ -13,35 +13,16 @@
 
 #include "imubench/sim/rng.hpp"
 #include "imubench/sim/sensor_model.hpp"
+#include "sensor_test_support.hpp"
 
 namespace imubench::sim {
 namespace {
 
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
+using namespace testing;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-bool sameBits(const Vector3d& a, const Vector3d& b) {
-  return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0;
-}
-
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
-
-/// n samples at rate_hz whose truth varies smoothly with k (the same stream as sensor_model_test).
-TruthStream makeTruth(std::size_t n, double rate_hz) {
-  TruthStream truth(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const double t = static_cast<double>(k) / rate_hz;
-    truth[k].t_s = t;
-    truth[k].omega_B = Vector3d(0.1 * std::sin(t), -0.2, 0.3 * std::cos(0.5 * t));
-    truth[k].f_B = Vector3d(0.5 * std::sin(2.0 * t), 0.1, 9.81);
-    truth[k].h_B = Vector3d(20.0 * std::cos(t), 20.0 * std::sin(t), -45.0);
-  }
-  return truth;
-}
 
 /// The sample interval the sensor model uses: (t_last - t_first) / (n - 1).
 double nominalDt(const TruthStream& truth) {
@@ -59,22 +40,6 @@ TruthStream constantTruth(std::size_t n, const Vector3d& omega_B, const Vector3d
     truth[k].h_B = h_B;
   }
   return truth;
-}
-
-SensorParams noiseFree() {
-  SensorParams p;
-  p.gyro.noise_density = 0.0;
-  p.accel.noise_density = 0.0;
-  p.mag.noise_density = 0.0;
-  return p;
-}
-
-Matrix3d nonSymmetricW() {
-  Matrix3d W;
-  W << 1.1, 0.2, 0.0,
-       -0.1, 0.9, 0.05,
-       0.3, 0.0, 1.2;
-  return W;
 }
 
 /// The parameters of sensor_model_test's allTermsOn(), as they were before the terms of this file.

@@ -11,41 +11,14 @@
 #include <utility>
 #include <vector>
 
+#include "sensor_test_support.hpp"
+
 namespace imubench::sim {
 namespace {
 
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
-
-/// A non-symmetric soft iron with off-diagonal terms, as a key taped to the module gives.
-Matrix3d nonSymmetricW() {
-  Matrix3d W;
-  W << 1.1, 0.2, 0.0,
-       -0.1, 0.9, 0.05,
-       0.3, 0.0, 1.2;
-  return W;
-}
-
-/// n samples at rate_hz whose truth varies smoothly with k (so that errors cannot hide in a constant).
-TruthStream makeTruth(std::size_t n, double rate_hz) {
-  TruthStream truth(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const double t = static_cast<double>(k) / rate_hz;
-    truth[k].t_s = t;
-    truth[k].omega_B = Vector3d(0.1 * std::sin(t), -0.2, 0.3 * std::cos(0.5 * t));
-    truth[k].f_B = Vector3d(0.5 * std::sin(2.0 * t), 0.1, 9.81);
-    truth[k].h_B = Vector3d(20.0 * std::cos(t), 20.0 * std::sin(t), -45.0);
-  }
-  return truth;
-}
-
-SensorParams noiseFree() {
-  SensorParams p;
-  p.gyro.noise_density = 0.0;
-  p.accel.noise_density = 0.0;
-  p.mag.noise_density = 0.0;
-  return p;
-}
+using namespace testing;
 
 /// Every error term on, for the independence and purity tests.
 SensorParams allTermsOn() {
@@ -58,10 +31,6 @@ SensorParams allTermsOn() {
   p.mag.soft_iron = nonSymmetricW();
   p.mag.hard_iron = Vector3d(25.0, -40.0, 15.0);
   return p;
-}
-
-bool sameBits(const Vector3d& a, const Vector3d& b) {
-  return std::memcmp(a.data(), b.data(), 3 * sizeof(double)) == 0;
 }
 
 /// Per-axis sample std of the readings minus truth.
@@ -331,10 +300,6 @@ std::vector<std::string> validationErrors(const SensorParams& p) {
   std::vector<std::string> errors;
   p.mag.validate("sensor.mag", errors);
   return errors;
-}
-
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
 }
 
 TEST(MagParamsValidate, AcceptsGeneralInvertibleSoftIron) {
