@@ -42,19 +42,6 @@ TruthStream constantTruth(std::size_t n, const Vector3d& omega_B, const Vector3d
   return truth;
 }
 
-/// The parameters of sensor_model_test's allTermsOn(), as they were before the terms of this file.
-SensorParams previousTermsOn() {
-  SensorParams p;
-  p.gyro.turn_on_bias = Vector3d(0.01, -0.02, 0.005);
-  p.gyro.turn_on_bias_sigma = 0.003;
-  p.gyro.bias_random_walk = 1e-4;
-  p.accel.bias = Vector3d(0.05, -0.03, 0.02);
-  p.accel.bias_sigma = 0.02;
-  p.mag.soft_iron = nonSymmetricW();
-  p.mag.hard_iron = Vector3d(25.0, -40.0, 15.0);
-  return p;
-}
-
 /// Per-axis variance of non-overlapping increments b[k] - b[k - lag], and their count.
 Vector3d incrementVariance(const std::vector<Vector3d>& b, std::size_t lag, double& count) {
   Vector3d sum = Vector3d::Zero(), sum2 = Vector3d::Zero();
@@ -222,7 +209,7 @@ TEST(ScaleMisalignment, HandWorkedCaseAppliedExactlyOnce) {
 TEST(Quantisation, ReadingsAreMultiplesOfTheLsbWithinHalfAnLsb) {
   const std::size_t n = 20'000;
   const TruthStream truth = makeTruth(n, 100.0);
-  SensorParams analog = previousTermsOn();  // white noise on, so the readings cover many steps
+  SensorParams analog = allTermsOn();  // white noise on, so the readings cover many steps
   SensorParams digital = analog;
   digital.gyro.lsb = Vector3d(0.01, 0.02, 0.05) * kDegToRad;
   digital.accel.lsb = Vector3d(0.001, 0.002, 0.004);
@@ -255,7 +242,7 @@ TEST(Saturation, ClampsAtTheRangeAndFlagsExactlyThoseSamples) {
   const std::size_t n = 4'000;
   TruthStream truth = makeTruth(n, 100.0);
   for (std::size_t k = 0; k < n; ++k) truth[k].omega_B.x() = 3.0 * std::sin(0.01 * static_cast<double>(k));
-  SensorParams analog = previousTermsOn();
+  SensorParams analog = allTermsOn();
   SensorParams limited = analog;
   limited.gyro.range = Vector3d(2.0, 0.0, 5.0);      // y unlimited
   limited.accel.range = Vector3d(0.3, 1.0, 50.0);
@@ -333,7 +320,7 @@ TEST(MagMisalignment, HandWorkedRotationAppliedBeforeW) {
 
 TEST(SensorErrorTerms, EachNewTermChangesOnlyItsOwnSensor) {
   const TruthStream truth = makeTruth(2'000, 100.0);
-  const SensorParams base = previousTermsOn();
+  const SensorParams base = allTermsOn();
   const ImuStream ref = measure(truth, base, 1234);
 
   SensorParams gyro_terms = base;
@@ -380,7 +367,7 @@ TEST(SensorErrorTerms, EachNewTermChangesOnlyItsOwnSensor) {
 
 TEST(SensorErrorTerms, DefaultsReproduceTheModelBeforeTheseTermsBitForBit) {
   // printed with %a from the sensor model before the terms of this file were added
-  // (same truth, previousTermsOn(), seed 1234)
+  // (same truth, allTermsOn(), seed 1234)
   struct Golden {
     std::size_t k;
     Vector3d gyr_B, acc_B, mag_B;
@@ -400,7 +387,7 @@ TEST(SensorErrorTerms, DefaultsReproduceTheModelBeforeTheseTermsBitForBit) {
        {0x1.75f180a3ca1acp+5, -0x1.1d4d2fa3c1c8ap+5, -0x1.14d233ace3f62p+5}},
   };
   SensorTruth st;
-  const ImuStream imu = measure(makeTruth(50, 100.0), previousTermsOn(), 1234, &st);
+  const ImuStream imu = measure(makeTruth(50, 100.0), allTermsOn(), 1234, &st);
   for (const Golden& g : golden) {
     EXPECT_TRUE(sameBits(imu[g.k].gyr_B, g.gyr_B)) << g.k;
     EXPECT_TRUE(sameBits(imu[g.k].acc_B, g.acc_B)) << g.k;
@@ -420,7 +407,7 @@ std::vector<std::string> validationErrors(const SensorParams& p) {
 
 TEST(SensorErrorTermsValidate, DefaultsAndAGeneralConfigurationAreValid) {
   EXPECT_TRUE(validationErrors(SensorParams{}).empty());
-  SensorParams p = previousTermsOn();
+  SensorParams p = allTermsOn();
   p.gyro.bias_instability = Vector3d::Constant(1e-3);
   p.gyro.bias_correlation_time = Vector3d(1.0, 1e9, kInf);  // infinity is the limit, allowed here
   p.gyro.scale_misalignment << 0.01, 0.002, 0.0, -0.001, 0.02, 0.003, 0.0, 0.0, -0.01;

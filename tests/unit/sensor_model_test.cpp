@@ -20,19 +20,6 @@ using Eigen::Matrix3d;
 using Eigen::Vector3d;
 using namespace testing;
 
-/// Every error term on, for the independence and purity tests.
-SensorParams allTermsOn() {
-  SensorParams p;
-  p.gyro.turn_on_bias = Vector3d(0.01, -0.02, 0.005);
-  p.gyro.turn_on_bias_sigma = 0.003;
-  p.gyro.bias_random_walk = 1e-4;
-  p.accel.bias = Vector3d(0.05, -0.03, 0.02);
-  p.accel.bias_sigma = 0.02;
-  p.mag.soft_iron = nonSymmetricW();
-  p.mag.hard_iron = Vector3d(25.0, -40.0, 15.0);
-  return p;
-}
-
 /// Per-axis sample std of the readings minus truth.
 Vector3d errorStd(const ImuStream& imu, const TruthStream& truth, Vector3d ImuSample::*meas,
                   Vector3d TruthSample::*ref) {

@@ -32,6 +32,20 @@ inline TruthStream makeTruth(std::size_t n, double rate_hz) {
   return truth;
 }
 
+/// The error terms of the first sensor model on (turn-on biases, gyro walk, soft and hard iron),
+/// for the independence and purity tests.
+inline SensorParams allTermsOn() {
+  SensorParams p;
+  p.gyro.turn_on_bias = Eigen::Vector3d(0.01, -0.02, 0.005);
+  p.gyro.turn_on_bias_sigma = 0.003;
+  p.gyro.bias_random_walk = 1e-4;
+  p.accel.bias = Eigen::Vector3d(0.05, -0.03, 0.02);
+  p.accel.bias_sigma = 0.02;
+  p.mag.soft_iron = nonSymmetricW();
+  p.mag.hard_iron = Eigen::Vector3d(25.0, -40.0, 15.0);
+  return p;
+}
+
 /// Default parameters with every white noise off.
 inline SensorParams noiseFree() {
   SensorParams p;
