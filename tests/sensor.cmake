@@ -5,3 +5,10 @@ imubench_add_test(sensor_model_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/sen
   LIBS imubench::sensor)
 imubench_add_test(sensor_error_terms_test
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/sensor_error_terms_test.cpp LIBS imubench::sensor)
+imubench_add_test(sensor_timing_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/sensor_timing_test.cpp
+  LIBS imubench::sensor)
+imubench_add_test(sensor_temperature_test
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/sensor_temperature_test.cpp LIBS imubench::sensor)
+# the new sensor keys through the scenario reader, the CLI and a run
+imubench_add_test(sensor_app_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cli/sensor_app_test.cpp
+  LIBS imubench_app)

@@ -2,9 +2,11 @@
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 #include <utility>
 
@@ -49,6 +51,19 @@ double nominalDt(const TruthStream& truth) {
   return (truth.back().t_s - truth.front().t_s) / static_cast<double>(truth.size() - 1);
 }
 
+/// Smallest spacing of consecutive truth times (s), at least 2 samples.
+double minSpacing(const TruthStream& truth) {
+  double min_dt_s = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 1; k < truth.size(); ++k) min_dt_s = std::min(min_dt_s, truth[k].t_s - truth[k - 1].t_s);
+  return min_dt_s;
+}
+
+/// Module temperature T_k at each truth sample and the reference T_ref (degC).
+struct Temperature {
+  std::vector<double> T_degC;
+  double reference_degC;
+};
+
 /// Per-sample std (unit of density * sqrt(Hz)) of white noise of the given density.
 double whiteNoiseSigma(double noise_density, double dt_s) { return noise_density / std::sqrt(dt_s); }
 
@@ -65,8 +80,9 @@ void addBiasInstability(std::vector<Eigen::Vector3d>& bias, const Eigen::Vector3
   for (std::size_t k = 0; k < bias.size(); ++k) bias[k] += g[k];
 }
 
-void measureGyro(const TruthStream& truth, const GyroParams& p, std::uint64_t seed, double dt_s,
-                 ImuStream& out, std::vector<std::uint8_t>& saturated, SensorTruth* sensor_truth) {
+void measureGyro(const TruthStream& truth, const GyroParams& p, const Temperature& temp,
+                 std::uint64_t seed, double dt_s, ImuStream& out, std::vector<std::uint8_t>& saturated,
+                 SensorTruth* sensor_truth) {
   Rng noise(deriveSeed(seed, Channel::kGyroNoise));
   Rng walk(deriveSeed(seed, Channel::kGyroBiasWalk));
   Rng turn_on(deriveSeed(seed, Channel::kGyroTurnOn));
@@ -75,10 +91,12 @@ void measureGyro(const TruthStream& truth, const GyroParams& p, std::uint64_t se
   std::vector<Eigen::Vector3d> b_g = biasRandomWalk(
       b_0, Eigen::Vector3d::Constant(p.bias_random_walk), dt_s, truth.size(), walk);
   addBiasInstability(b_g, p.bias_instability, p.bias_correlation_time, dt_s, instability);
+  addTemperatureBias(b_g, p.bias_temp_coeff, temp.T_degC, temp.reference_degC);
   const double sigma = whiteNoiseSigma(p.noise_density, dt_s);
   for (std::size_t k = 0; k < truth.size(); ++k) {
-    Eigen::Vector3d y = applyScaleMisalignment(p.scale_misalignment, truth[k].omega_B) + b_g[k] +
-                        sigma * gaussian3(noise);
+    const Eigen::Matrix3d M_k = scaleMisalignmentAt(p.scale_misalignment, p.scale_temp_coeff,
+                                                    temp.T_degC[k], temp.reference_degC);
+    Eigen::Vector3d y = applyScaleMisalignment(M_k, truth[k].omega_B) + b_g[k] + sigma * gaussian3(noise);
     if (digitise(y, p.lsb, p.range)) saturated[k] |= kSaturatedGyro;
     out[k].gyr_B = y;
   }
@@ -89,8 +107,9 @@ void measureGyro(const TruthStream& truth, const GyroParams& p, std::uint64_t se
   }
 }
 
-void measureAccel(const TruthStream& truth, const AccelParams& p, std::uint64_t seed, double dt_s,
-                  ImuStream& out, std::vector<std::uint8_t>& saturated, SensorTruth* sensor_truth) {
+void measureAccel(const TruthStream& truth, const AccelParams& p, const Temperature& temp,
+                  std::uint64_t seed, double dt_s, ImuStream& out, std::vector<std::uint8_t>& saturated,
+                  SensorTruth* sensor_truth) {
   Rng noise(deriveSeed(seed, Channel::kAccelNoise));
   Rng turn_on(deriveSeed(seed, Channel::kAccelTurnOn));
   Rng walk(deriveSeed(seed, Channel::kAccelBiasWalk));
@@ -102,10 +121,12 @@ void measureAccel(const TruthStream& truth, const AccelParams& p, std::uint64_t 
           ? std::vector<Eigen::Vector3d>(truth.size(), b_a)
           : biasRandomWalk(b_a, p.bias_random_walk, dt_s, truth.size(), walk);
   addBiasInstability(b, p.bias_instability, p.bias_correlation_time, dt_s, instability);
+  addTemperatureBias(b, p.bias_temp_coeff, temp.T_degC, temp.reference_degC);
   const double sigma = whiteNoiseSigma(p.noise_density, dt_s);
   for (std::size_t k = 0; k < truth.size(); ++k) {
-    Eigen::Vector3d y = applyScaleMisalignment(p.scale_misalignment, truth[k].f_B) + b[k] +
-                        sigma * gaussian3(noise);
+    const Eigen::Matrix3d M_k = scaleMisalignmentAt(p.scale_misalignment, p.scale_temp_coeff,
+                                                    temp.T_degC[k], temp.reference_degC);
+    Eigen::Vector3d y = applyScaleMisalignment(M_k, truth[k].f_B) + b[k] + sigma * gaussian3(noise);
     if (digitise(y, p.lsb, p.range)) saturated[k] |= kSaturatedAccel;
     out[k].acc_B = y;
   }
@@ -116,23 +137,77 @@ void measureAccel(const TruthStream& truth, const AccelParams& p, std::uint64_t 
   }
 }
 
-void measureMag(const TruthStream& truth, const MagParams& p, std::uint64_t seed, double dt_s,
-                ImuStream& out, std::vector<std::uint8_t>& saturated, SensorTruth* sensor_truth) {
+void measureMag(const TruthStream& truth, const MagParams& p, const TimingParams& timing,
+                std::uint64_t seed, double dt_s, ImuStream& out, std::vector<std::uint8_t>& saturated,
+                SensorTruth* sensor_truth) {
   Rng noise(deriveSeed(seed, Channel::kMagNoise));
-  const double sigma = whiteNoiseSigma(p.noise_density, dt_s);
+  // white noise per reading, at the rate of the readings
+  const double sigma = timing.mag_rate_hz > 0.0 ? p.noise_density * std::sqrt(timing.mag_rate_hz)
+                                                : whiteNoiseSigma(p.noise_density, dt_s);
   const bool misaligned = !isAllZero(p.misalignment);
   const Eigen::Matrix3d R_mis = misalignmentRotation(p.misalignment);
+  const bool stepped = !isAllZero(p.hard_iron_step);
+  const double t_step_s = truth.front().t_s + p.hard_iron_step_time_s;
+  const std::vector<bool> latch = magLatchSamples(truth, timing.mag_rate_hz);
+  std::vector<Eigen::Vector3d> V_series(truth.size());
+  Eigen::Vector3d y = Eigen::Vector3d::Zero(), V = p.hard_iron;
+  std::uint8_t flag = 0;
   for (std::size_t k = 0; k < truth.size(); ++k) {
-    const Eigen::Vector3d h_mag = misaligned ? Eigen::Vector3d(R_mis * truth[k].h_B) : truth[k].h_B;
-    Eigen::Vector3d y = distortField(p.soft_iron, p.hard_iron, h_mag) + sigma * gaussian3(noise);
-    if (digitise(y, p.lsb, p.range)) saturated[k] |= kSaturatedMag;
+    if (latch[k]) {
+      // a new reading: the field and the hard iron of L ago; held until the next
+      const double t_field_s = truth[k].t_s - timing.mag_latency_s;
+      const Eigen::Vector3d h_B = timing.mag_latency_s > 0.0
+                                      ? interpolateTruth(truth, &TruthSample::h_B, t_field_s)
+                                      : truth[k].h_B;
+      const Eigen::Vector3d h_mag = misaligned ? Eigen::Vector3d(R_mis * h_B) : h_B;
+      V = stepped && t_field_s >= t_step_s ? Eigen::Vector3d(p.hard_iron + p.hard_iron_step)
+                                           : p.hard_iron;
+      y = distortField(p.soft_iron, V, h_mag) + sigma * gaussian3(noise);
+      flag = digitise(y, p.lsb, p.range) ? kSaturatedMag : 0;
+    }
     out[k].mag_B = y;
+    saturated[k] |= flag;
+    V_series[k] = V;
   }
   if (sensor_truth) {
     sensor_truth->soft_iron_W = p.soft_iron;
-    sensor_truth->hard_iron_V_uT = p.hard_iron;
+    sensor_truth->hard_iron_V_series_uT = std::move(V_series);
     sensor_truth->mag_misalignment_R = R_mis;
   }
+}
+
+/// Adds the timestamp jitter to the stamps of out (one per truth sample); off at sigma 0.
+void jitterStamps(double sigma_s, double min_dt_s, std::uint64_t seed, ImuStream& out) {
+  if (!(sigma_s > 0.0)) return;
+  Rng rng(deriveSeed(seed, Channel::kTimestampJitter));
+  const std::vector<double> e = timestampErrors(sigma_s, kMaxJitterFraction * min_dt_s, out.size(), rng);
+  for (std::size_t k = 0; k < out.size(); ++k) out[k].t_s += e[k];
+}
+
+/// Indices of the truth samples that reach the output (all of them at probability 0).
+std::vector<std::size_t> keptIndices(double drop_probability, std::size_t n, std::uint64_t seed) {
+  if (!(drop_probability > 0.0)) {
+    std::vector<std::size_t> all(n);
+    std::iota(all.begin(), all.end(), std::size_t{0});
+    return all;
+  }
+  Rng rng(deriveSeed(seed, Channel::kDropSample));
+  std::vector<std::size_t> kept = keptSamples(drop_probability, n, rng);
+  if (kept.size() < 2) {
+    throw std::invalid_argument("sensor model: sensor.timing.drop_probability = " + num(drop_probability) +
+                                " kept " + std::to_string(kept.size()) + " of " + std::to_string(n) +
+                                " samples; at least 2 must remain");
+  }
+  return kept;
+}
+
+/// Reduces every per-sample series of sensor_truth to the kept samples.
+void keepSeries(SensorTruth& st, const std::vector<std::size_t>& kept) {
+  st.gyro_bias_B = selectSamples(st.gyro_bias_B, kept);
+  st.accel_bias_series_B = selectSamples(st.accel_bias_series_B, kept);
+  st.hard_iron_V_series_uT = selectSamples(st.hard_iron_V_series_uT, kept);
+  st.saturated = selectSamples(st.saturated, kept);
+  st.temperature_degC = selectSamples(st.temperature_degC, kept);
 }
 
 std::string element(const std::string& path, const char* key, int i) {
@@ -234,14 +309,36 @@ void MagParams::validate(const std::string& path, std::vector<std::string>& erro
 ImuStream measure(const TruthStream& truth, const SensorParams& params, std::uint64_t seed,
                   SensorTruth* sensor_truth) {
   const double dt_s = nominalDt(truth);
+  const double min_dt_s = minSpacing(truth);
+  const std::vector<std::string> problems = timingProblems(params.timing, dt_s, min_dt_s, "sensor.timing");
+  if (!problems.empty()) {
+    std::string text = "sensor model: ";
+    for (std::size_t i = 0; i < problems.size(); ++i) text += (i ? "; " : "") + problems[i];
+    throw std::invalid_argument(text);
+  }
   ImuStream out(truth.size());
   for (std::size_t k = 0; k < truth.size(); ++k) out[k].t_s = truth[k].t_s;
+  const Temperature temp{temperatureSeries(params.temperature, truth), params.temperature.reference_degC};
   std::vector<std::uint8_t> saturated(truth.size(), 0);
-  measureGyro(truth, params.gyro, seed, dt_s, out, saturated, sensor_truth);
-  measureAccel(truth, params.accel, seed, dt_s, out, saturated, sensor_truth);
-  measureMag(truth, params.mag, seed, dt_s, out, saturated, sensor_truth);
-  if (sensor_truth) sensor_truth->saturated = std::move(saturated);
+  measureGyro(truth, params.gyro, temp, seed, dt_s, out, saturated, sensor_truth);
+  measureAccel(truth, params.accel, temp, seed, dt_s, out, saturated, sensor_truth);
+  measureMag(truth, params.mag, params.timing, seed, dt_s, out, saturated, sensor_truth);
+  jitterStamps(params.timing.timestamp_jitter_s, min_dt_s, seed, out);
+  std::vector<std::size_t> kept = keptIndices(params.timing.drop_probability, truth.size(), seed);
+  const bool dropped = kept.size() != truth.size();
+  if (dropped) out = selectSamples(out, kept);
+  if (sensor_truth) {
+    sensor_truth->saturated = std::move(saturated);
+    sensor_truth->temperature_degC = temp.T_degC;
+    if (dropped) keepSeries(*sensor_truth, kept);
+    sensor_truth->hard_iron_V_uT = sensor_truth->hard_iron_V_series_uT.front();
+    sensor_truth->truth_index = std::move(kept);
+  }
   return out;
+}
+
+TruthStream keptTruth(const TruthStream& truth, const SensorTruth& sensor_truth) {
+  return selectSamples(truth, sensor_truth.truth_index);
 }
 
 Eigen::Vector3d distortField(const Eigen::Matrix3d& W, const Eigen::Vector3d& V,

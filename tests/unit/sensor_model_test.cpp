@@ -377,23 +377,35 @@ TEST(SensorParams, VisitListsTheDocumentedKeysAndDefaults) {
       "gyro.noise_density_dps_per_rthz", "gyro.turn_on_bias_dps", "gyro.turn_on_bias_sigma_dps",
       "gyro.bias_random_walk_dps_per_rts", "gyro.bias_instability_dps",
       "gyro.bias_correlation_time_s", "gyro.scale_misalignment", "gyro.lsb_dps", "gyro.range_dps",
+      "gyro.bias_temp_coeff_dps_per_degC", "gyro.scale_temp_coeff_ppm_per_degC",
       "accel.noise_density_mps2_per_rthz", "accel.bias_mps2", "accel.bias_sigma_mps2",
       "accel.bias_random_walk_mps2_per_rts", "accel.bias_instability_mps2",
       "accel.bias_correlation_time_s", "accel.scale_misalignment", "accel.lsb_mps2",
-      "accel.range_mps2", "mag.soft_iron", "mag.hard_iron_uT", "mag.noise_density_uT_per_rthz",
-      "mag.misalignment_deg", "mag.lsb_uT", "mag.range_uT"};
+      "accel.range_mps2", "accel.bias_temp_coeff_mps2_per_degC",
+      "accel.scale_temp_coeff_ppm_per_degC", "mag.soft_iron", "mag.hard_iron_uT",
+      "mag.noise_density_uT_per_rthz", "mag.misalignment_deg", "mag.lsb_uT", "mag.range_uT",
+      "mag.hard_iron_step_uT", "mag.hard_iron_step_time_s", "temperature.start_degC",
+      "temperature.end_degC", "temperature.time_constant_s", "temperature.reference_degC",
+      "timing.mag_rate_hz", "timing.mag_latency_s", "timing.timestamp_jitter_s",
+      "timing.drop_probability"};
   EXPECT_EQ(c.keys, expected);
   ASSERT_EQ(c.yaml_first_value.size(), expected.size());
   EXPECT_NEAR(c.yaml_first_value[0], 0.007, 1e-15);       // 7 mdps/sqrt(Hz)
-  EXPECT_NEAR(c.yaml_first_value[9], 120e-6 * 9.80665, 1e-15);
-  EXPECT_EQ(c.yaml_first_value[18], 1.0);                 // W = I
-  EXPECT_NEAR(c.yaml_first_value[20] * std::sqrt(100.0), 0.3, 1e-15);  // 0.3 uT at 100 Hz
+  EXPECT_NEAR(c.yaml_first_value[11], 120e-6 * 9.80665, 1e-15);
+  EXPECT_EQ(c.yaml_first_value[22], 1.0);                 // W = I
+  EXPECT_NEAR(c.yaml_first_value[24] * std::sqrt(100.0), 0.3, 1e-15);  // 0.3 uT at 100 Hz
   // every term added after white noise and the biases is off by default
-  for (const std::size_t i : {4u, 6u, 7u, 8u, 12u, 13u, 15u, 16u, 17u, 21u, 22u, 23u}) {
+  for (const std::size_t i : {4u, 6u, 7u, 8u, 9u, 10u, 15u, 17u, 18u, 19u, 20u, 21u, 25u, 26u, 27u,
+                              28u, 29u, 34u, 35u, 36u, 37u}) {
     EXPECT_EQ(c.yaml_first_value[i], 0.0) << expected[i];
   }
   EXPECT_EQ(c.yaml_first_value[5], 100.0);  // tau (s), used only once bias_instability > 0
-  EXPECT_EQ(c.yaml_first_value[14], 100.0);
+  EXPECT_EQ(c.yaml_first_value[16], 100.0);
+  // a constant 25 degC at the reference 25 degC: the temperature terms have no effect
+  EXPECT_EQ(c.yaml_first_value[30], 25.0);
+  EXPECT_EQ(c.yaml_first_value[31], 25.0);
+  EXPECT_EQ(c.yaml_first_value[32], 600.0);
+  EXPECT_EQ(c.yaml_first_value[33], 25.0);
 }
 
 }  // namespace

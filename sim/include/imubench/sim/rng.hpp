@@ -35,6 +35,8 @@ enum class Channel : std::uint64_t {
   kGyroBiasInstability,   ///< gyro Gauss-Markov bias: 3 draws for b_0, then 3 per sample
   kAccelBiasInstability,  ///< accelerometer Gauss-Markov bias: 3 draws for b_0, then 3 per sample
   kAccelBiasWalk,         ///< accelerometer bias random-walk increments, 3 draws per sample
+  kTimestampJitter,       ///< timestamp errors, 1 draw per truth sample (plus redraws)
+  kDropSample,            ///< dropped samples, 1 uniform draw per truth sample
 };
 
 /// Seed of the stream of `channel` in a run seeded with `scenario_seed`.

@@ -1,0 +1,35 @@
+#include "imubench/sim/temperature.hpp"
+
+#include <cmath>
+
+#include "imubench/sim/sensor_error_terms.hpp"
+
+namespace imubench::sim {
+
+double temperatureAt(const TemperatureParams& p, double t_since_start_s) {
+  return p.end_degC + (p.start_degC - p.end_degC) * std::exp(-t_since_start_s / p.time_constant_s);
+}
+
+std::vector<double> temperatureSeries(const TemperatureParams& p, const TruthStream& truth) {
+  std::vector<double> T(truth.size());
+  for (std::size_t k = 0; k < truth.size(); ++k) T[k] = temperatureAt(p, truth[k].t_s - truth[0].t_s);
+  return T;
+}
+
+void addTemperatureBias(std::vector<Eigen::Vector3d>& bias, const Eigen::Vector3d& coeff_per_degC,
+                        const std::vector<double>& temperature_degC, double reference_degC) {
+  if (isAllZero(coeff_per_degC)) return;
+  for (std::size_t k = 0; k < bias.size(); ++k) {
+    bias[k] += coeff_per_degC * (temperature_degC[k] - reference_degC);
+  }
+}
+
+Eigen::Matrix3d scaleMisalignmentAt(const Eigen::Matrix3d& M, const Eigen::Vector3d& coeff_per_degC,
+                                    double temperature_degC, double reference_degC) {
+  if (isAllZero(coeff_per_degC)) return M;
+  Eigen::Matrix3d M_T = M;
+  M_T.diagonal() += coeff_per_degC * (temperature_degC - reference_degC);
+  return M_T;
+}
+
+}  // namespace imubench::sim
