@@ -8,3 +8,9 @@ imubench_add_test(motion_test
 imubench_add_test(truth_consistency_test
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/truth_consistency_test.cpp
   LIBS imubench::truth)
+
+if(IMUBENCH_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(simulate_bench ${CMAKE_CURRENT_SOURCE_DIR}/bench/simulate_bench.cpp)
+  target_link_libraries(simulate_bench PRIVATE imubench::truth benchmark::benchmark_main)
+endif()

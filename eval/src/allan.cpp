@@ -63,6 +63,36 @@ struct LineFit {
   std::size_t points = 0;
 };
 
+/// The Gauss-Markov read-off of readOffAllan (allan.hpp), given its usable points and N.
+void readOffGaussMarkov(std::span<const double> log_tau, std::span<const double> log_adev, AllanReadOff& r) {
+  std::size_t peak = 0;
+  for (std::size_t i = 1; i + 1 < log_adev.size(); ++i) {
+    const bool local_max = log_adev[i] >= log_adev[i - 1] && log_adev[i] >= log_adev[i + 1];
+    if (local_max && (peak == 0 || log_adev[i] > log_adev[peak])) peak = i;
+  }
+  if (peak == 0) return;
+  // log10 of sigma_A^2 without the white noise at the three points around the hump
+  const double white2 = std::isfinite(r.white_noise_density) ? r.white_noise_density * r.white_noise_density : 0.0;
+  double x[3], y[3];
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t i = peak - 1 + static_cast<std::size_t>(k);
+    const double gm2 = std::pow(10.0, 2.0 * log_adev[i]) - white2 / std::pow(10.0, log_tau[i]);
+    if (!(gm2 > 0.0)) return;
+    x[k] = log_tau[i];
+    y[k] = std::log10(gm2);
+  }
+  // vertex of the parabola through the three points (Newton's divided differences)
+  const double d01 = (y[1] - y[0]) / (x[1] - x[0]), d12 = (y[2] - y[1]) / (x[2] - x[1]);
+  const double a = (d12 - d01) / (x[2] - x[0]);
+  double x_peak = x[1], y_peak = y[1];
+  if (a < 0.0) {
+    x_peak = std::clamp(0.5 * (x[0] + x[1]) - d01 / (2.0 * a), x[0], x[2]);
+    y_peak = y[0] + d01 * (x_peak - x[0]) + a * (x_peak - x[0]) * (x_peak - x[1]);
+  }
+  r.gauss_markov_sigma = std::sqrt(std::pow(10.0, y_peak)) / kGaussMarkovPeakAdevRatio;
+  r.gauss_markov_correlation_time_s = std::pow(10.0, x_peak) / kGaussMarkovPeakTauRatio;
+}
+
 }  // namespace
 
 std::vector<AllanPoint> overlappingAllanDeviation(std::span<const double> rate, double dt_s, int points_per_decade) {
@@ -95,7 +125,7 @@ std::vector<AllanPoint> overlappingAllanDeviation(std::span<const double> rate, 
 
 AllanReadOff readOffAllan(std::span<const AllanPoint> curve) {
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  AllanReadOff r{kNaN, kNaN, kNaN, kNaN, false, 0, 0};
+  AllanReadOff r{kNaN, kNaN, kNaN, kNaN, false, 0, 0, kNaN, kNaN};
   // the usable points, each weighted by its equivalent degrees of freedom, about clusters / tau
   // (the constant dt of clusters / m cancels in a weighted mean)
   std::vector<double> log_tau, log_adev, weight;
@@ -135,7 +165,17 @@ AllanReadOff readOffAllan(std::span<const AllanPoint> curve) {
   // N = sigma(1 s) on the -1/2 line; K = sigma(3 s) on the +1/2 line, sigma = K sqrt(tau / 3)
   if (white.points >= kMinFitPoints) r.white_noise_density = std::pow(10.0, white.log_value_at_1s);
   if (walk.points >= kMinFitPoints) r.rate_random_walk = std::pow(10.0, walk.log_value_at_1s) * std::sqrt(3.0);
+  readOffGaussMarkov(log_tau, log_adev, r);
   return r;
+}
+
+double gaussMarkovAllanDeviation(double sigma, double correlation_time_s, double tau_s) {
+  assert(correlation_time_s > 0.0 && tau_s > 0.0);
+  const double x = tau_s / correlation_time_s;
+  // for small x the closed form cancels to 2x / 3 - x^2 / 2 + 7 x^3 / 30 - ...: use the series there
+  const double f = x < 1e-3 ? 2.0 * x / 3.0 - x * x / 2.0 + 7.0 * x * x * x / 30.0
+                            : (2.0 * x - 3.0 + 4.0 * std::exp(-x) - std::exp(-2.0 * x)) / (x * x);
+  return sigma * std::sqrt(f);
 }
 
 }  // namespace imubench::eval

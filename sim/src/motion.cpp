@@ -1,6 +1,7 @@
 #include "imubench/sim/motion.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <sstream>
@@ -34,6 +35,7 @@ Phase phaseOf(const BasicPhase& spec) {
 // the basic phase of a step, nothing for a repeat block
 std::optional<BasicPhase> asBasicPhase(const MotionStep& step) {
   return std::visit(Overloaded{[](const RepeatBlock&) { return std::optional<BasicPhase>{}; },
+                               [](const RandomHandlingBlock&) { return std::optional<BasicPhase>{}; },
                                [](const auto& phase) { return std::optional<BasicPhase>{phase}; }},
                     step);
 }
@@ -64,6 +66,124 @@ class SplitMix64 {
 SplitMix64 segmentStream(std::uint64_t seed, std::size_t segment_index) {
   SplitMix64 mix(seed ^ (0xD1B54A32D192ED03ULL * (static_cast<std::uint64_t>(segment_index) + 1)));
   return SplitMix64(mix.next());
+}
+
+// the stream of a random_handling block: each mixing step is a bijection of the state for a
+// fixed input, so (seed, step, offset) triples that differ anywhere give unrelated streams
+SplitMix64 handlingStream(std::uint64_t seed, std::size_t step_index, std::uint64_t seed_offset) {
+  std::uint64_t state = SplitMix64(seed ^ (0x8CB92BA72F3D8DD7ULL * (static_cast<std::uint64_t>(step_index) + 1))).next();
+  state = SplitMix64(state ^ (0xA0761D6478BD642FULL * (seed_offset + 1))).next();
+  return SplitMix64(state);
+}
+
+// The motions of a random_handling block, in the order of HandlingMix's fields.
+enum class HandlingKind { kPause, kShake, kDeskRotation, kDeskTranslation, kTilt, kFreeAcceleration, kFigure8, kTurntable };
+constexpr int kHandlingKinds = 8;
+
+std::array<double, kHandlingKinds> weightsOf(const HandlingMix& w) {
+  return {w.pause, w.handheld_shake, w.desk_rotation, w.desk_translation, w.tilt, w.free_acceleration,
+          w.figure8, w.turntable};
+}
+
+constexpr double kHandlingPlace_s = 3.0;                 // the place after a shake (s)
+constexpr double kHandlingMaxTurnsPerSecond = 0.3;       // the paper's 3 turns in 10 s at most
+constexpr double kHandlingMinTilt = 10.0 * kDegToRad;    // drawn tilt in [10, 30] deg
+constexpr double kHandlingMaxTilt = 30.0 * kDegToRad;
+constexpr double kHandlingMinSpin = 10.0 * kDegToRad;    // drawn turntable rate in [10, 60] deg/s
+constexpr double kHandlingMaxSpin = 60.0 * kDegToRad;
+
+// One drawn motion of duration d (a shake: d, then the place), its parameters from rng.
+void appendHandlingMotion(HandlingKind kind, double d, SplitMix64& rng, std::vector<BasicPhase>& out) {
+  const auto between = [&rng](double lo, double hi) { return lo + (hi - lo) * rng.uniform(); };
+  const auto sign = [&rng] { return rng.uniform() < 0.5 ? -1.0 : 1.0; };
+  switch (kind) {
+    case HandlingKind::kPause: out.emplace_back(PausePhase{d}); break;
+    case HandlingKind::kShake: {
+      HandheldShakePhase shake;
+      shake.duration_s = d;
+      out.emplace_back(shake);
+      PlacePhase place;
+      place.duration_s = kHandlingPlace_s;
+      place.yaw = between(-kPi, kPi);
+      out.emplace_back(place);
+      break;
+    }
+    case HandlingKind::kDeskRotation: {
+      DeskRotationPhase turn;
+      turn.duration_s = d;
+      turn.turns = kHandlingMaxTurnsPerSecond * d * between(0.25, 1.0);
+      turn.direction = sign() < 0.0 ? DeskRotationPhase::Direction::kClockwise
+                                    : DeskRotationPhase::Direction::kCounterclockwise;
+      out.emplace_back(turn);
+      break;
+    }
+    case HandlingKind::kDeskTranslation: {
+      DeskTranslationPhase slide;
+      slide.duration_s = d;
+      slide.direction = between(-kPi, kPi);
+      out.emplace_back(slide);
+      break;
+    }
+    case HandlingKind::kTilt: {
+      TiltPhase tilt;
+      tilt.duration_s = d;
+      tilt.max_tilt = between(kHandlingMinTilt, kHandlingMaxTilt);
+      tilt.period_s = std::min(tilt.period_s, 0.5 * d);
+      out.emplace_back(tilt);
+      break;
+    }
+    case HandlingKind::kFreeAcceleration: {
+      FreeAccelerationPhase accel;
+      accel.duration_s = d;
+      out.emplace_back(accel);
+      break;
+    }
+    case HandlingKind::kFigure8: {
+      Figure8Phase eight;
+      eight.duration_s = d;
+      out.emplace_back(eight);
+      break;
+    }
+    case HandlingKind::kTurntable: {
+      TurntablePhase table;
+      table.duration_s = d;
+      table.rate = sign() * between(kHandlingMinSpin, kHandlingMaxSpin);
+      out.emplace_back(table);
+      break;
+    }
+  }
+}
+
+// The phases of a random_handling block (see RandomHandlingBlock), durations summing to duration_s.
+std::vector<BasicPhase> drawHandling(const RandomHandlingBlock& block, SplitMix64 rng) {
+  const auto weights = weightsOf(block.weights);
+  double total_weight = 0.0;
+  for (double w : weights) total_weight += w;
+  std::vector<BasicPhase> out;
+  double left = block.duration_s;
+  while (left > kTimeTolerance_s) {
+    // the first kind whose cumulative weight exceeds u (never a zero-weight kind)
+    double u = rng.uniform() * total_weight;
+    int kind = 0;
+    while (kind + 1 < kHandlingKinds && (weights[kind] == 0.0 || u >= weights[kind])) u -= weights[kind++];
+    auto handling = static_cast<HandlingKind>(kind);
+    double d = block.min_segment_s + (block.max_segment_s - block.min_segment_s) * rng.uniform();
+    const auto extra = [&handling] { return handling == HandlingKind::kShake ? kHandlingPlace_s : 0.0; };
+    if (left - (d + extra()) < block.min_segment_s) {  // no room for another: the last takes the rest
+      d = left - extra();
+      if (d < block.min_segment_s) {  // too short for the drawn motion
+        handling = HandlingKind::kPause;
+        d = left;
+      }
+    }
+    const std::size_t first = out.size();
+    appendHandlingMotion(handling, d, rng, out);
+    if (block.vibration_fraction > 0.0 && rng.uniform() < block.vibration_fraction) {
+      std::visit([&block](auto& p) { p.vibration = block.vibration; }, out[first]);
+    }
+    left -= d + extra();
+  }
+  return out;
 }
 
 /// A scalar and its first two time derivatives.
@@ -231,6 +351,15 @@ void MotionScript::validate(const std::string& path, std::vector<std::string>& e
                          ": must be >= " + std::to_string(t) + " s, where the block starts");
       }
       t = std::max(t, block->until_s);
+    } else if (const auto* handling = std::get_if<RandomHandlingBlock>(&steps[i])) {
+      if (handling->max_segment_s < handling->min_segment_s) {
+        errors.push_back(step_path + ".max_segment_s = " + number(handling->max_segment_s) +
+                         ": must be >= min_segment_s = " + number(handling->min_segment_s));
+      }
+      double total_weight = 0.0;
+      for (double w : weightsOf(handling->weights)) total_weight += w;
+      if (!(total_weight > 0.0)) errors.push_back(step_path + ".weights: at least one weight must be > 0");
+      t += handling->duration_s;
     } else {
       const BasicPhase phase = *asBasicPhase(steps[i]);
       validatePhase(phase, step_path, errors);
@@ -249,7 +378,7 @@ MotionScript paperDeskRotationScript(double until_s) {
   return script;
 }
 
-std::vector<TimedSegment> expandTimeline(const MotionScript& script) {
+std::vector<TimedSegment> expandTimeline(const MotionScript& script, std::uint64_t seed) {
   std::vector<TimedSegment> out;
   double t = 0.0;
   auto append = [&](const BasicPhase& spec, std::size_t step, int cycle) {
@@ -258,6 +387,12 @@ std::vector<TimedSegment> expandTimeline(const MotionScript& script) {
     t = end;
   };
   for (std::size_t i = 0; i < script.steps.size(); ++i) {
+    if (const auto* handling = std::get_if<RandomHandlingBlock>(&script.steps[i])) {
+      for (const BasicPhase& p : drawHandling(*handling, handlingStream(seed, i, handling->seed_offset))) {
+        append(p, i, -1);
+      }
+      continue;
+    }
     const auto* block = std::get_if<RepeatBlock>(&script.steps[i]);
     if (block == nullptr) {
       append(*asBasicPhase(script.steps[i]), i, -1);
@@ -284,20 +419,20 @@ std::vector<TimedSegment> expandTimeline(const MotionScript& script) {
 }
 
 double totalDuration(const MotionScript& script) {
-  const auto timeline = expandTimeline(script);
+  const auto timeline = expandTimeline(script, 0);  // any seed: a random block lasts duration_s
   return timeline.empty() ? 0.0 : timeline.back().t_end_s;
 }
 
-int totalTurns(const MotionScript& script) {
+int totalTurns(const MotionScript& script, std::uint64_t seed) {
   double turns = 0.0;
-  for (const auto& segment : expandTimeline(script)) {
+  for (const auto& segment : expandTimeline(script, seed)) {
     if (const auto* r = std::get_if<DeskRotationPhase>(&segment.spec)) turns += r->turns;
   }
   return static_cast<int>(std::lround(turns));
 }
 
 Trajectory::Trajectory(const MotionScript& script, std::uint64_t seed, const Eigen::Vector3d& p_desk_W)
-    : segments_(expandTimeline(script)), p_desk_W_(p_desk_W) {
+    : segments_(expandTimeline(script, seed)), p_desk_W_(p_desk_W) {
   static_assert(Sinusoids::kCount == kSinusoidCount);
   ReferenceState start;
   start.p_W = p_desk_W;

@@ -21,7 +21,7 @@ TEST(Scenarios, PaperNineAxisIsTable3) {
   const Scenario s = loadScenario(kScenarios / "paper_desk_rotation_9axis.yaml");
   EXPECT_EQ(s.name, "paper_desk_rotation_9axis");
   EXPECT_DOUBLE_EQ(sim::totalDuration(s.motion), 670.0);
-  EXPECT_EQ(sim::totalTurns(s.motion), 117);
+  EXPECT_EQ(sim::totalTurns(s.motion, s.seed), 117);
   std::vector<std::string> names;
   for (const auto& e : s.estimators) names.push_back(e.name);
   EXPECT_EQ(names, (std::vector<std::string>{"paper", "paper_literal", "mahony6", "mahony9_raw", "madgwick6",
@@ -34,13 +34,13 @@ TEST(Scenarios, PaperNineAxisIsTable3) {
 TEST(Scenarios, PaperSixAxisIsTable2) {
   const Scenario s = loadScenario(kScenarios / "paper_desk_rotation_6axis.yaml");
   EXPECT_DOUBLE_EQ(sim::totalDuration(s.motion), 615.0);
-  EXPECT_EQ(sim::totalTurns(s.motion), 105);
+  EXPECT_EQ(sim::totalTurns(s.motion, s.seed), 105);
 }
 
 TEST(Scenarios, TurntableAndFreeAccelerationParseWithTheirLabelledPhases) {
   const Scenario turntable = loadScenario(kScenarios / "turntable.yaml");
   EXPECT_DOUBLE_EQ(sim::totalDuration(turntable.motion), 93.0);
-  const auto spin = sim::expandTimeline(turntable.motion).at(4);
+  const auto spin = sim::expandTimeline(turntable.motion, turntable.seed).at(4);
   EXPECT_EQ(spin.phase, Phase::kTurntable);
   EXPECT_DOUBLE_EQ(std::get<sim::TurntablePhase>(spin.spec).rate, 30.0 * kDegToRad);
   EXPECT_EQ(turntable.estimators.at(1).name, "paper_guard");
@@ -48,7 +48,7 @@ TEST(Scenarios, TurntableAndFreeAccelerationParseWithTheirLabelledPhases) {
   const Scenario accel = loadScenario(kScenarios / "free_acceleration.yaml");
   EXPECT_DOUBLE_EQ(sim::totalDuration(accel.motion), 143.0);
   int shaking = 0;
-  for (const auto& segment : sim::expandTimeline(accel.motion)) shaking += segment.phase == Phase::kFreeAcceleration;
+  for (const auto& segment : sim::expandTimeline(accel.motion, accel.seed)) shaking += segment.phase == Phase::kFreeAcceleration;
   EXPECT_EQ(shaking, 6);
   EXPECT_EQ(accel.estimators.at(1).name, "paper_no_xi_a");
 }

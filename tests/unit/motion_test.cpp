@@ -1,10 +1,13 @@
 // The motion script: timeline expansion (the paper's 117 and 105 turns), repeat filling, the
-// desk rotation's sense and net turn, the smoothness of the reference, and the seeded shake.
+// desk rotation's sense and net turn, the smoothness of the reference, the seeded shake, and the
+// seeded random handling (determinism, labels, durations, continuity).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <variant>
+#include <vector>
 
 #include "imubench/estimator/quaternion.hpp"
 #include "imubench/sim/environment.hpp"
@@ -27,7 +30,7 @@ void expectContiguousFromZero(const std::vector<TimedSegment>& timeline) {
 
 TEST(MotionTimeline, PaperNineAxisScriptGives39CyclesAnd117Turns) {
   const MotionScript script = paperDeskRotationScript(670.0);
-  const auto timeline = expandTimeline(script);
+  const auto timeline = expandTimeline(script, 1);
   expectContiguousFromZero(timeline);
   // rest 5, shake 5, place 3, reference pause 10, then 39 x (rotation 10, pause 6.5)
   ASSERT_EQ(timeline.size(), 4u + 2u * 39u);
@@ -45,19 +48,19 @@ TEST(MotionTimeline, PaperNineAxisScriptGives39CyclesAnd117Turns) {
   EXPECT_NEAR(timeline.back().t_start_s, 660.0, 1e-9);
   EXPECT_DOUBLE_EQ(timeline.back().t_end_s, 670.0);
   EXPECT_NEAR(std::get<PausePhase>(timeline.back().spec).duration_s, 10.0, 1e-9);
-  EXPECT_EQ(totalTurns(script), 117);
+  EXPECT_EQ(totalTurns(script, 1), 117);
   EXPECT_DOUBLE_EQ(totalDuration(script), 670.0);
 }
 
 TEST(MotionTimeline, PaperSixAxisScriptGives35CyclesAnd105Turns) {
   const MotionScript script = paperDeskRotationScript(615.0);
-  const auto timeline = expandTimeline(script);
+  const auto timeline = expandTimeline(script, 1);
   expectContiguousFromZero(timeline);
   ASSERT_EQ(timeline.size(), 4u + 2u * 35u);
   // 23 + 35 * 16.5 = 600.5 s: the last pause runs from 594 s to 615 s
   EXPECT_NEAR(segmentDuration(timeline.back()), 21.0, 1e-9);
   EXPECT_DOUBLE_EQ(timeline.back().t_end_s, 615.0);
-  EXPECT_EQ(totalTurns(script), 105);
+  EXPECT_EQ(totalTurns(script, 1), 105);
 }
 
 TEST(MotionTimeline, RepeatAppendsAPauseWhenTheCycleDoesNotEndWithOne) {
@@ -66,18 +69,18 @@ TEST(MotionTimeline, RepeatAppendsAPauseWhenTheCycleDoesNotEndWithOne) {
   block.phases = {DeskRotationPhase{1.0, 10.0}};
   block.until_s = 38.0;
   script.steps = {RestPhase{5.0}, block};
-  auto timeline = expandTimeline(script);
+  auto timeline = expandTimeline(script, 1);
   expectContiguousFromZero(timeline);
   // 5 + 3 x 10 = 35 s, a fourth cycle would end at 45 s > 38 s: a 3 s pause fills the gap
   ASSERT_EQ(timeline.size(), 5u);
   EXPECT_EQ(timeline.back().phase, Phase::kPause);
   EXPECT_DOUBLE_EQ(timeline.back().t_start_s, 35.0);
   EXPECT_DOUBLE_EQ(timeline.back().t_end_s, 38.0);
-  EXPECT_EQ(totalTurns(script), 3);
+  EXPECT_EQ(totalTurns(script, 1), 3);
 
   // a cycle that ends exactly at until_s counts, and nothing is appended
   std::get<RepeatBlock>(script.steps[1]).until_s = 35.0;
-  timeline = expandTimeline(script);
+  timeline = expandTimeline(script, 1);
   ASSERT_EQ(timeline.size(), 4u);
   EXPECT_DOUBLE_EQ(timeline.back().t_end_s, 35.0);
 
@@ -241,7 +244,7 @@ TEST(MotionTimeline, NewPhaseTypesCarryTheirLabels) {
   MotionScript script;
   script.steps = {RestPhase{1.0}, TurntablePhase{}, FreeAccelerationPhase{}, DeskTranslationPhase{},
                   TiltPhase{}, Figure8Phase{}};
-  const auto timeline = expandTimeline(script);
+  const auto timeline = expandTimeline(script, 1);
   expectContiguousFromZero(timeline);
   ASSERT_EQ(timeline.size(), 6u);
   const Phase labels[] = {Phase::kRest, Phase::kTurntable, Phase::kFreeAcceleration,
@@ -430,6 +433,152 @@ TEST(MotionTrajectory, NewPhasesAreSmoothAndJoinAtRest) {
   script.steps = {RestPhase{0.5}, TurntablePhase{6.0, 90.0 * kDegToRad, 1.0}, FreeAccelerationPhase{6.0},
                   DeskTranslationPhase{4.0, 0.1, 1.0}, tilt, Figure8Phase{8.0}, PausePhase{0.5}};
   expectSmoothAndJoinedAtRest(Trajectory(script, 4, kDesk_W));
+}
+
+// ---- random_handling: a seeded mixture of the phases above ----
+
+MotionScript handlingScript(double duration_s, std::uint64_t seed_offset = 0) {
+  RandomHandlingBlock handling;
+  handling.duration_s = duration_s;
+  handling.seed_offset = seed_offset;
+  MotionScript script;
+  script.steps = {RestPhase{1.0}, handling, PausePhase{1.0}};
+  return script;
+}
+
+// the label each phase type must carry (written out here, not taken from the code under test)
+Phase expectedLabel(const BasicPhase& spec) {
+  switch (spec.index()) {
+    case 0: return Phase::kRest;
+    case 1: return Phase::kHandheld;
+    case 2: return Phase::kPlace;
+    case 3: return Phase::kDeskRotation;
+    case 4: return Phase::kPause;
+    case 5: return Phase::kTurntable;
+    case 6: return Phase::kFreeAcceleration;  // free_acceleration
+    case 7: return Phase::kFreeAcceleration;  // desk_translation
+    case 8: return Phase::kTilt;
+    default: return Phase::kFigure8;
+  }
+}
+
+TEST(MotionRandomHandling, DurationsAddUpAndEverySegmentCarriesItsLabel) {
+  const MotionScript script = handlingScript(600.0);
+  const auto timeline = expandTimeline(script, 7);
+  expectContiguousFromZero(timeline);
+  EXPECT_NEAR(timeline.back().t_end_s, 602.0, 1e-9);
+  EXPECT_DOUBLE_EQ(totalDuration(script), 602.0);  // the seed does not change the length
+  const Trajectory trajectory(script, 7, kDesk_W);
+  ASSERT_EQ(trajectory.timeline().size(), timeline.size());
+  bool seen[10] = {};
+  double drawn_s = 0.0;
+  std::size_t drawn = 0;
+  for (std::size_t i = 0; i < timeline.size(); ++i) {
+    const TimedSegment& s = timeline[i];
+    EXPECT_EQ(s.phase, expectedLabel(s.spec)) << "segment " << i;
+    EXPECT_EQ(trajectory.phaseAt(0.5 * (s.t_start_s + s.t_end_s)), s.phase) << "segment " << i;
+    if (s.step_index != 1) continue;
+    drawn_s += segmentDuration(s);
+    seen[s.spec.index()] = true;
+    if (std::holds_alternative<PlacePhase>(s.spec)) {  // a place follows every shake, and only a shake
+      ASSERT_GT(i, 0u);
+      EXPECT_TRUE(std::holds_alternative<HandheldShakePhase>(timeline[i - 1].spec)) << "segment " << i;
+      EXPECT_DOUBLE_EQ(segmentDuration(s), 3.0);
+      continue;
+    }
+    if (std::holds_alternative<HandheldShakePhase>(s.spec)) {
+      ASSERT_LT(i + 1, timeline.size());
+      EXPECT_TRUE(std::holds_alternative<PlacePhase>(timeline[i + 1].spec)) << "segment " << i;
+    }
+    ++drawn;
+    // drawn lengths within [5, 15] s; the last one absorbs the rest, up to 15 + 5 s
+    const bool last = i + 2 == timeline.size() || (i + 3 == timeline.size() && std::holds_alternative<PlacePhase>(timeline[i + 1].spec));
+    EXPECT_GE(segmentDuration(s), last ? 0.0 : 5.0 - 1e-12) << "segment " << i;
+    EXPECT_LE(segmentDuration(s), last ? 20.0 : 15.0 + 1e-12) << "segment " << i;
+  }
+  EXPECT_NEAR(drawn_s, 600.0, 1e-9);
+  EXPECT_GT(drawn, 600u / 15u);
+  // with equal weights, 60-odd draws show every motion (rest is not one of them)
+  for (std::size_t k = 1; k < 10; ++k) EXPECT_TRUE(seen[k]) << "phase type " << k;
+  EXPECT_FALSE(seen[0]);
+}
+
+TEST(MotionRandomHandling, SameSeedSameBitsAnotherSeedOrOffsetAnotherMotion) {
+  const MotionScript script = handlingScript(60.0), shifted = handlingScript(60.0, 1);
+  const Trajectory a(script, 42, kDesk_W), b(script, 42, kDesk_W), c(script, 43, kDesk_W), d(shifted, 42, kDesk_W);
+  double max_ab = 0.0, max_ac = 0.0, max_ad = 0.0;
+  for (double t = 0.0; t <= 62.0; t += 0.01) {
+    const ReferenceState sa = a.at(t), sb = b.at(t);
+    max_ab = std::max({max_ab, (sa.q_WB.coeffs() - sb.q_WB.coeffs()).cwiseAbs().maxCoeff(),
+                       (sa.p_W - sb.p_W).cwiseAbs().maxCoeff(),
+                       (sa.a_W - sb.a_W).cwiseAbs().maxCoeff(), (sa.alpha_B - sb.alpha_B).cwiseAbs().maxCoeff()});
+    max_ac = std::max(max_ac, sa.q_WB.angularDistance(c.at(t).q_WB) + (sa.p_W - c.at(t).p_W).norm());
+    max_ad = std::max(max_ad, sa.q_WB.angularDistance(d.at(t).q_WB) + (sa.p_W - d.at(t).p_W).norm());
+  }
+  EXPECT_EQ(max_ab, 0.0);
+  EXPECT_GT(max_ac, 0.5);
+  EXPECT_GT(max_ad, 0.5);
+  ASSERT_EQ(a.timeline().size(), b.timeline().size());
+  for (std::size_t i = 0; i < a.timeline().size(); ++i) {
+    EXPECT_EQ(a.timeline()[i].t_end_s, b.timeline()[i].t_end_s);
+    EXPECT_EQ(a.timeline()[i].phase, b.timeline()[i].phase);
+  }
+}
+
+// Every drawn segment starts and ends at rest, flat on the desk, so any order is reachable; the
+// reference has no jumps and is C2 at the joins.
+TEST(MotionRandomHandling, IsSmoothAndEverySegmentJoinsFlatOnTheDesk) {
+  const MotionScript script = handlingScript(90.0, 3);
+  const Trajectory trajectory(script, 5, kDesk_W);
+  for (const TimedSegment& segment : trajectory.timeline()) {
+    if (segment.phase == Phase::kHandheld) continue;  // ends in the air; the place after it sets it down
+    const ReferenceState s = trajectory.at(segment.t_end_s);
+    EXPECT_LT((s.p_W - kDesk_W).norm(), 1e-9) << "t = " << segment.t_end_s;
+    EXPECT_LT(tiltFromUp(s.q_WB), 1e-9) << "t = " << segment.t_end_s;
+  }
+  expectSmoothAndJoinedAtRest(trajectory);
+}
+
+TEST(MotionRandomHandling, WeightsSelectTheMotionsAndShortBlocksArePauses) {
+  RandomHandlingBlock only_tilts;
+  only_tilts.duration_s = 50.0;
+  only_tilts.weights = HandlingMix{0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0};
+  MotionScript script;
+  script.steps = {only_tilts};
+  const auto timeline = expandTimeline(script, 3);
+  ASSERT_GE(timeline.size(), 3u);
+  for (const TimedSegment& s : timeline) {
+    const auto* tilt = std::get_if<TiltPhase>(&s.spec);
+    ASSERT_NE(tilt, nullptr);
+    EXPECT_LE(tilt->period_s, 0.5 * tilt->duration_s);  // the tilt's own rule holds
+    EXPECT_GE(tilt->max_tilt, 10.0 * kDegToRad);
+    EXPECT_LE(tilt->max_tilt, 30.0 * kDegToRad);
+  }
+  std::vector<std::string> errors;
+  script.validate("motion", errors);
+  EXPECT_TRUE(errors.empty());
+  // shorter than one segment: a single pause
+  only_tilts.duration_s = 3.0;
+  script.steps = {only_tilts};
+  const auto short_timeline = expandTimeline(script, 3);
+  ASSERT_EQ(short_timeline.size(), 1u);
+  EXPECT_EQ(short_timeline[0].phase, Phase::kPause);
+  EXPECT_DOUBLE_EQ(short_timeline[0].t_end_s, 3.0);
+}
+
+TEST(MotionRandomHandling, ValidateRejectsNoWeightAndMaxBelowMin) {
+  RandomHandlingBlock bad;
+  bad.weights = HandlingMix{0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  bad.min_segment_s = 10.0;
+  bad.max_segment_s = 8.0;
+  MotionScript script;
+  script.steps = {bad};
+  std::vector<std::string> errors;
+  script.validate("motion", errors);
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_NE(errors[0].find("motion.steps[0].max_segment_s = 8: must be >= min_segment_s = 10"), std::string::npos)
+      << errors[0];
+  EXPECT_NE(errors[1].find("motion.steps[0].weights"), std::string::npos) << errors[1];
 }
 
 }  // namespace
