@@ -2,7 +2,8 @@
 # turns it into a TruthStream. MuJoCo is a private dependency: no MuJoCo type in the headers.
 add_library(imubench_truth
   ${CMAKE_CURRENT_SOURCE_DIR}/src/motion.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/simulate.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/simulate.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/mag_disturbance.cpp)
 add_library(imubench::truth ALIAS imubench_truth)
 target_include_directories(imubench_truth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(imubench_truth PUBLIC imubench::core Eigen3::Eigen PRIVATE imubench_ext_mujoco)

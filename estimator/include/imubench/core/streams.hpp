@@ -61,6 +61,9 @@ struct TruthSample {
   Eigen::Vector3d h_B = Eigen::Vector3d::Zero();               ///< true magnetic field in B (uT)
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();               ///< position of the IMU site in W (m)
   Phase phase = Phase::kRest;
+  /// Magnetic disturbance label, a bitmask: bit i set while the i-th listed disturbance's window
+  /// [start_s, end_s] contains t_s (sim/mag_disturbance.hpp); 0 = undisturbed Earth field.
+  std::uint8_t disturbance = 0;
 };
 
 using TruthStream = std::vector<TruthSample>;
