@@ -7,7 +7,9 @@ add_library(imubench_metrics
   src/score.cpp
   src/phase_split.cpp
   src/allan.cpp
-  src/calibration_metrics.cpp)
+  src/calibration_metrics.cpp
+  src/calibration_window.cpp
+  src/disturbance_metrics.cpp)
 add_library(imubench::metrics ALIAS imubench_metrics)
 target_include_directories(imubench_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(imubench_metrics PUBLIC imubench_core)

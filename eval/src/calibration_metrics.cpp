@@ -5,11 +5,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "imubench/eval/stop_deviation.hpp"
+
 namespace imubench::eval {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kRadToDeg = 180.0 / kPi;
 
 /// Angle between two vectors by atan2(|a x b|, a . b): accurate near 0 and pi, unlike acos.
 double angleRad(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -35,11 +38,19 @@ double fieldDirectionErrorRad(const MagCalibration& estimate, const MagCalibrati
 
 std::vector<double> fieldDirectionErrorsDeg(std::span<const MagCalibration> estimates, const MagCalibration& truth,
                                             std::span<const Eigen::Vector3d> h_B) {
-  const std::size_t n = estimates.size() == 1 ? h_B.size() : std::min(estimates.size(), h_B.size());
+  return fieldDirectionErrorsDeg(estimates, std::span(&truth, 1), h_B);
+}
+
+std::vector<double> fieldDirectionErrorsDeg(std::span<const MagCalibration> estimates,
+                                            std::span<const MagCalibration> truth, std::span<const Eigen::Vector3d> h_B) {
+  std::size_t n = h_B.size();
+  if (estimates.size() != 1) n = std::min(n, estimates.size());
+  if (truth.size() != 1) n = std::min(n, truth.size());
   std::vector<double> error_deg(n);
   for (std::size_t k = 0; k < n; ++k) {
     const MagCalibration& e = estimates.size() == 1 ? estimates[0] : estimates[k];
-    error_deg[k] = fieldDirectionErrorRad(e, truth, h_B[k]) * kRadToDeg;
+    const MagCalibration& w = truth.size() == 1 ? truth[0] : truth[k];
+    error_deg[k] = fieldDirectionErrorRad(e, w, h_B[k]) * kRadToDeg;
   }
   return error_deg;
 }
@@ -90,8 +101,9 @@ Sphericity sphericity(std::span<const Eigen::Vector3d> h_uT) {
 }
 
 PaperConvergence paperConvergence(std::span<const Eigen::Vector3d> m_uT, const MagCalibration& final_estimate,
-                                  std::span<const double> field_norm_uT) {
+                                  std::span<const double> field_norm_uT, std::size_t start, std::size_t hold_samples) {
   PaperConvergence c;
+  c.start = start;
   std::vector<Eigen::Vector3d> h_wv;
   h_wv.reserve(m_uT.size());
   const auto lu = final_estimate.W.partialPivLu();
@@ -101,18 +113,34 @@ PaperConvergence paperConvergence(std::span<const Eigen::Vector3d> m_uT, const M
   c.mean_norm_uT = s.mean_norm_uT;
   c.std_norm_uT = s.std_rel * s.mean_norm_uT;
   c.level_uT = c.mean_norm_uT + c.std_norm_uT;
-  int start_side = 0;  // +1: started above the level, -1: below
-  for (std::size_t k = 0; k < field_norm_uT.size(); ++k) {
+  const auto value = [&](std::size_t k) {
     const double r = field_norm_uT[k];
-    if (!std::isfinite(r) || r <= 0.0) continue;
-    const int side = r > c.level_uT ? 1 : (r < c.level_uT ? -1 : 0);
-    if (start_side == 0 && side != 0) {
-      start_side = side;
-      continue;
+    return std::isfinite(r) && r > 0.0;
+  };
+  // +1: above the level, -1: below, 0: on it
+  const auto side = [&](std::size_t k) { return field_norm_uT[k] > c.level_uT ? 1 : (field_norm_uT[k] < c.level_uT ? -1 : 0); };
+  const std::size_t n = field_norm_uT.size();
+  int start_side = 0;
+  for (std::size_t k = start; k < n; ++k) {
+    if (!value(k)) continue;
+    if (start_side == 0) {
+      start_side = side(k);
+      if (start_side != 0) continue;
+      c.samples = static_cast<double>(k - start + 1);  // a first value on the level has reached it
+      return c;
     }
-    // on the level, or across it from the starting side
-    if (side != start_side || side == 0) {
-      c.samples = static_cast<double>(k + 1);
+    if (side(k) == start_side) continue;
+    // reached at k: does the mean over the hold window stay off the starting side?
+    double sum = 0.0;
+    std::size_t count = 0;
+    for (std::size_t j = k; j < std::min(n, k + std::max<std::size_t>(hold_samples, 1)); ++j) {
+      if (!value(j)) continue;
+      sum += field_norm_uT[j];
+      ++count;
+    }
+    const double mean = sum / static_cast<double>(count);
+    if (start_side > 0 ? mean <= c.level_uT : mean >= c.level_uT) {
+      c.samples = static_cast<double>(k - start + 1);
       return c;
     }
   }
@@ -130,18 +158,50 @@ Convergence convergenceBelow(std::span<const double> t_s, std::span<const double
   return c;
 }
 
+HardIronStep hardIronStepRecovery(std::span<const double> t_s, std::span<const MagCalibration> truth,
+                                  std::span<const double> direction_error_deg,
+                                  std::span<const double> heading_error_signed_rad) {
+  HardIronStep step;
+  const std::size_t n = std::min({t_s.size(), truth.size(), direction_error_deg.size()});
+  std::size_t k = 1;
+  while (k < n && truth[k].V_uT == truth[k - 1].V_uT) ++k;
+  if (k >= n) return step;
+  step.index = k;
+  step.time_s = t_s[k];
+  step.step_uT = (truth[k].V_uT - truth[k - 1].V_uT).norm();
+  const auto after_t = t_s.subspan(k, n - k);
+  const auto after_e = direction_error_deg.subspan(k, n - k);
+  step.below_2deg = convergenceBelow(after_t, after_e, 2.0);
+  step.below_5deg = convergenceBelow(after_t, after_e, 5.0);
+  if (heading_error_signed_rad.size() < n) return step;
+  // the heading error before the step is the baseline: the deviation is what the step adds
+  std::vector<double> before;
+  for (std::size_t j = k; j-- > 0 && t_s[j] >= t_s[k] - 1.0;) before.push_back(heading_error_signed_rad[j]);
+  const double baseline = circularMeanRad(before);
+  const std::size_t end = std::isnan(step.below_2deg.samples) ? n : k + static_cast<std::size_t>(step.below_2deg.samples) + 1;
+  double max_dev = 0.0;
+  for (std::size_t j = k; j < std::min(end, n); ++j) {
+    const double d = std::remainder(heading_error_signed_rad[j] - baseline, 2.0 * kPi);
+    max_dev = std::max(max_dev, std::abs(d));
+  }
+  step.heading_deviation_max_deg = std::isfinite(baseline) ? max_dev * kRadToDeg : kNaN;
+  return step;
+}
+
 CalibrationScore scoreCalibration(std::span<const double> t_s, std::span<const MagCalibration> estimates,
-                                  const MagCalibration& truth, std::span<const Eigen::Vector3d> h_B,
+                                  std::span<const MagCalibration> truth, std::span<const Eigen::Vector3d> h_B,
                                   std::span<const Eigen::Vector3d> m_uT, std::span<const double> field_norm_uT,
-                                  std::span<const std::uint8_t> mask) {
+                                  const CalibrationScoring& scoring) {
   CalibrationScore s;
-  if (estimates.empty()) return s;
+  if (estimates.empty() || truth.empty()) return s;
   const MagCalibration& final_estimate = estimates.back();
+  const MagCalibration& final_truth = truth.back();
+  const auto mask = scoring.mask;
   s.direction_error_deg = fieldDirectionErrorsDeg(estimates, truth, h_B);
   s.direction_error_rmse_deg = rmsOverMask(s.direction_error_deg, mask);
-  s.hard_iron_error_uT = hardIronErrorUt(final_estimate.V_uT, truth.V_uT);
-  s.soft_iron_error_scale_free = softIronErrorScaleFree(final_estimate.W, truth.W);
-  s.soft_iron_shape_error = softIronShapeError(final_estimate.W, truth.W);
+  s.hard_iron_error_uT = hardIronErrorUt(final_estimate.V_uT, final_truth.V_uT);
+  s.soft_iron_error_scale_free = softIronErrorScaleFree(final_estimate.W, final_truth.W);
+  s.soft_iron_shape_error = softIronShapeError(final_estimate.W, final_truth.W);
   std::vector<Eigen::Vector3d> raw, corrected;
   const auto lu = final_estimate.W.partialPivLu();
   for (std::size_t k = 0; k < m_uT.size(); ++k) {
@@ -151,11 +211,26 @@ CalibrationScore scoreCalibration(std::span<const double> t_s, std::span<const M
   }
   s.raw = sphericity(raw);
   s.calibrated = sphericity(corrected);
-  if (!field_norm_uT.empty()) s.paper_convergence = paperConvergence(m_uT, final_estimate, field_norm_uT);
+  if (!field_norm_uT.empty()) {
+    s.paper_convergence =
+        paperConvergence(m_uT, final_estimate, field_norm_uT, scoring.calibration_start, scoring.paper_hold_samples);
+  }
   s.below_1deg = convergenceBelow(t_s, s.direction_error_deg, 1.0);
   s.below_2deg = convergenceBelow(t_s, s.direction_error_deg, 2.0);
   s.below_5deg = convergenceBelow(t_s, s.direction_error_deg, 5.0);
+  if (truth.size() > 1) {
+    s.hard_iron_step = hardIronStepRecovery(t_s, truth, s.direction_error_deg, scoring.heading_error_signed_rad);
+  }
   return s;
+}
+
+CalibrationScore scoreCalibration(std::span<const double> t_s, std::span<const MagCalibration> estimates,
+                                  const MagCalibration& truth, std::span<const Eigen::Vector3d> h_B,
+                                  std::span<const Eigen::Vector3d> m_uT, std::span<const double> field_norm_uT,
+                                  std::span<const std::uint8_t> mask) {
+  CalibrationScoring scoring;
+  scoring.mask = mask;
+  return scoreCalibration(t_s, estimates, std::span(&truth, 1), h_B, m_uT, field_norm_uT, scoring);
 }
 
 }  // namespace imubench::eval

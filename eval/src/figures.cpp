@@ -1,5 +1,7 @@
 #include "imubench/eval/figures.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -123,6 +125,55 @@ bool plotSeries(const std::string& path, const std::string& title, const std::st
   f.panels.push_back(std::move(p));
   f.panel_height_px = 480;
   return writePlotPng(f, path, error);
+}
+
+bool plotPointCloudProjections(const std::string& path, const std::string& title, std::span<const PointCloud> clouds,
+                               double radius_uT, std::size_t max_points, std::string* error) {
+  static constexpr std::array<std::array<int, 2>, 3> kAxes{{{0, 1}, {1, 2}, {2, 0}}};
+  static constexpr std::array<const char*, 3> kName{"x", "y", "z"};
+  std::vector<Figure> cells;
+  for (const PointCloud& cloud : clouds) {
+    // one symmetric range per row, so the three projections share a scale and the circle fits
+    double extent = radius_uT;
+    for (const auto& p : cloud.points_uT)
+      if (p.allFinite()) extent = std::max(extent, p.cwiseAbs().maxCoeff());
+    extent *= 1.08;
+    const std::size_t step = std::max<std::size_t>(1, (cloud.points_uT.size() + max_points - 1) / std::max<std::size_t>(max_points, 1));
+    for (const auto& [a, b] : kAxes) {
+      Series dots;
+      dots.style = SeriesStyle::kMarkers;
+      dots.marker_radius_px = 1;
+      dots.color = seriesColor(0);
+      for (std::size_t k = 0; k < cloud.points_uT.size(); k += step) {
+        dots.x.push_back(cloud.points_uT[k](a));
+        dots.y.push_back(cloud.points_uT[k](b));
+      }
+      Series circle;
+      circle.color = kTruthColor;
+      circle.line_width_px = 1;
+      for (int i = 0; i <= 180; ++i) {
+        const double angle = 2.0 * kPi * i / 180.0;
+        circle.x.push_back(radius_uT * std::cos(angle));
+        circle.y.push_back(radius_uT * std::sin(angle));
+      }
+      Figure f;
+      f.x_label = std::string(kName[static_cast<std::size_t>(a)]) + " (uT)";
+      f.x_min = -extent;
+      f.x_max = extent;
+      // square plot area: width minus the margins (96 + 24 px) = panel height minus its pads (28 + 30 px)
+      f.width_px = 420;
+      f.panel_height_px = 358;
+      Panel p;
+      p.title = cloud.name + ", " + kName[static_cast<std::size_t>(a)] + kName[static_cast<std::size_t>(b)];
+      p.y_label = std::string(kName[static_cast<std::size_t>(b)]) + " (uT)";
+      p.y_min = -extent;
+      p.y_max = extent;
+      p.series = {std::move(dots), std::move(circle)};
+      f.panels.push_back(std::move(p));
+      cells.push_back(std::move(f));
+    }
+  }
+  return writeFigureGridPng(cells, 3, title, path, error);
 }
 
 }  // namespace imubench::eval

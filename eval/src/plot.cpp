@@ -9,6 +9,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -199,7 +200,8 @@ void drawSeries(cv::Mat& area_img, const Mapping& map, const Series& s, const cv
   if (s.style != SeriesStyle::kLine) {
     for (std::size_t i = 0; i < n; ++i)
       if (std::isfinite(x[i]) && std::isfinite(y[i]))
-        cv::circle(area_img, map.fixed(x[i], y[i]), 4 << kShift, color, cv::FILLED, cv::LINE_AA, kShift);
+        cv::circle(area_img, map.fixed(x[i], y[i]), std::max(1, s.marker_radius_px) << kShift, color, cv::FILLED,
+                   cv::LINE_AA, kShift);
   }
 }
 
@@ -280,6 +282,12 @@ void drawPanel(cv::Mat& img, const Figure& f, const Panel& p, const Interval& xr
   }
 
   cv::Mat area_img = img(area);
+  for (const VerticalLine& v : f.v_lines) {
+    if (!(v.x >= xr.lo && v.x <= xr.hi)) continue;
+    const int px = cvRound(map.toPixel(v.x, 0.0).x);
+    cv::line(area_img, {px, 0}, {px, area.height - 1}, bgr(v.color), 1, cv::LINE_8);
+    if (!v.label.empty()) text(area_img, v.label, {px + 4, 16}, kTickScale, 1, bgr(v.color));
+  }
   for (std::size_t i = 0; i < p.series.size(); ++i) drawSeries(area_img, map, p.series[i], colorOf(p.series[i], i));
   cv::rectangle(img, area, kBlack, 1, cv::LINE_8);
 
@@ -391,10 +399,10 @@ std::vector<PolylineRun> decimateMinMax(std::span<const double> x, std::span<con
   return runs;
 }
 
-bool writePlotPng(const Figure& figure, const std::string& path, std::string* error) {
-  if (figure.panels.empty()) return fail(error, "plot '" + path + "': the figure has no panel");
-  if (figure.width_px < 300 || figure.panel_height_px < 120)
-    return fail(error, "plot '" + path + "': the figure is too small (width >= 300 px, panel height >= 120 px)");
+namespace {
+
+/// Checks the target directory, draws and encodes the image, writes it beside path and renames it into place.
+bool writePng(const std::function<cv::Mat()>& draw, const std::string& path, std::string* error) {
   const std::filesystem::path target(path);
   std::error_code ec;
   if (target.has_parent_path() && !std::filesystem::is_directory(target.parent_path(), ec))
@@ -402,7 +410,7 @@ bool writePlotPng(const Figure& figure, const std::string& path, std::string* er
 
   std::vector<std::uint8_t> png;
   try {
-    if (!cv::imencode(".png", render(plottedUnits(figure)), png)) return fail(error, "plot '" + path + "': PNG encoding failed");
+    if (!cv::imencode(".png", draw(), png)) return fail(error, "plot '" + path + "': PNG encoding failed");
   } catch (const std::exception& e) {
     return fail(error, "plot '" + path + "': drawing failed: " + e.what());
   }
@@ -425,6 +433,59 @@ bool writePlotPng(const Figure& figure, const std::string& path, std::string* er
     return fail(error, "plot '" + path + "': cannot move the finished file into place: " + why);
   }
   return true;
+}
+
+std::string figureProblem(const Figure& figure) {
+  if (figure.panels.empty()) return "the figure has no panel";
+  if (figure.width_px < 300 || figure.panel_height_px < 120)
+    return "the figure is too small (width >= 300 px, panel height >= 120 px)";
+  return "";
+}
+
+}  // namespace
+
+bool writePlotPng(const Figure& figure, const std::string& path, std::string* error) {
+  if (const std::string problem = figureProblem(figure); !problem.empty())
+    return fail(error, "plot '" + path + "': " + problem);
+  return writePng([&] { return render(plottedUnits(figure)); }, path, error);
+}
+
+bool writeFigureGridPng(std::span<const Figure> cells, int columns, const std::string& title, const std::string& path,
+                        std::string* error) {
+  if (cells.empty() || columns < 1) return fail(error, "plot '" + path + "': the grid has no cell");
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    if (const std::string problem = figureProblem(cells[i]); !problem.empty())
+      return fail(error, "plot '" + path + "': cell " + std::to_string(i) + ": " + problem);
+  }
+  return writePng(
+      [&] {
+        std::vector<cv::Mat> images;
+        for (const Figure& f : cells) images.push_back(render(plottedUnits(f)));
+        const std::size_t cols = static_cast<std::size_t>(columns);
+        const std::size_t rows = (images.size() + cols - 1) / cols;
+        std::vector<int> col_width(cols, 0), row_height(rows, 0);
+        for (std::size_t i = 0; i < images.size(); ++i) {
+          col_width[i % cols] = std::max(col_width[i % cols], images[i].cols);
+          row_height[i / cols] = std::max(row_height[i / cols], images[i].rows);
+        }
+        int width = 0, height = kTitleHeight;
+        for (int w : col_width) width += w;
+        for (int h : row_height) height += h;
+        cv::Mat img(height, width, CV_8UC3, kWhite);
+        int y = kTitleHeight;
+        for (std::size_t r = 0; r < rows; ++r) {
+          int x = 0;
+          for (std::size_t c = 0; c < cols && r * cols + c < images.size(); ++c) {
+            images[r * cols + c].copyTo(img(cv::Rect(x, y, images[r * cols + c].cols, images[r * cols + c].rows)));
+            x += col_width[c];
+          }
+          y += row_height[r];
+        }
+        const cv::Size sz = textSize(title, kTitleScale, 2);
+        text(img, title, {(img.cols - sz.width) / 2, 12 + sz.height}, kTitleScale, 2);
+        return img;
+      },
+      path, error);
 }
 
 }  // namespace imubench::eval

@@ -161,27 +161,43 @@ TEST_F(CalibrationRun, MetricsEqualWhatTheCsvFilesGive) {
   }
   EXPECT_TRUE(std::isfinite(metric(json, "paper", "convergence_time_5deg_s")));
 
-  // the paper's count: level = mean + std of |h_wv| over the run; the 1-based sample at which the
-  // online |h^| first reaches it from its starting side (zeros are "no field")
+  // the paper's count: level = mean + std of |h_wv| over the run; counted from the first hand-held
+  // sample, the 1-based sample at which the online |h^| reaches it from its starting side and the
+  // mean of the next 0.5 s (50 samples, from it on) is not back on that side (zeros are "no field")
   double mean = 0.0, sq = 0.0;
   for (const auto& x : h_wv) mean += x.norm() / static_cast<double>(h_wv.size());
   for (const auto& x : h_wv) sq += (x.norm() - mean) * (x.norm() - mean);
   const double level = mean + std::sqrt(sq / static_cast<double>(h_wv.size()));
   const auto norm = est.numbers("field_norm_uT");
+  const auto phase = truth.texts("phase");
+  const std::size_t start =
+      static_cast<std::size_t>(std::find(phase.begin(), phase.end(), "handheld") - phase.begin());
+  ASSERT_EQ(start, 200u);  // after 2 s of rest at 100 Hz
   double count = std::nan("");
   bool above = false, started = false;
-  for (std::size_t k = 0; k < norm.size() && std::isnan(count); ++k) {
+  for (std::size_t k = start; k < norm.size() && std::isnan(count); ++k) {
     if (!(norm[k] > 0.0)) continue;
     if (!started) {
       started = true;
       above = norm[k] > level;
-      if (norm[k] == level) count = static_cast<double>(k + 1);
+      if (norm[k] == level) count = static_cast<double>(k - start + 1);
       continue;
     }
-    if (above ? norm[k] <= level : norm[k] >= level) count = static_cast<double>(k + 1);
+    if (!(above ? norm[k] <= level : norm[k] >= level)) continue;
+    double window_sum = 0.0;
+    int values = 0;
+    for (std::size_t j = k; j < std::min(norm.size(), k + 50); ++j) {
+      if (norm[j] > 0.0) {
+        window_sum += norm[j];
+        ++values;
+      }
+    }
+    if (above ? window_sum / values <= level : window_sum / values >= level) count = static_cast<double>(k - start + 1);
   }
   EXPECT_NEAR(metric(json, "paper", "convergence_level_paper_uT"), level, 1e-9);
+  EXPECT_EQ(metric(json, "paper", "convergence_start_sample_paper"), static_cast<double>(start));
   EXPECT_EQ(metric(json, "paper", "convergence_samples_paper"), count);
+  EXPECT_TRUE(std::isfinite(count));
 }
 
 TEST_F(CalibrationRun, EllipsoidFitOnTheHandHeldWindowEqualsARecomputation) {
@@ -236,7 +252,7 @@ TEST(CalibrationRunWithoutShake, ReportsTheRefusedEllipsoidFit) {
   EXPECT_NE(json.find("\"refusal\": \""), std::string::npos) << json;
   const auto block = json.find("\"ellipsoid_fit\": {");
   EXPECT_EQ(json.find("field_direction_error_rmse_deg", block), std::string::npos);  // a refused fit is not scored
-  EXPECT_NE(readFile(dir / "out" / "summary.md").find("hand-held samples: refused: "), std::string::npos);
+  EXPECT_NE(readFile(dir / "out" / "summary.md").find("samples of the calibration window (handheld): refused: "), std::string::npos);
 }
 
 }  // namespace

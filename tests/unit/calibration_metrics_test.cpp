@@ -134,6 +134,83 @@ TEST_F(PaperConvergenceTest, FromBelowAndNever) {
   EXPECT_TRUE(std::isnan(paperConvergence(m_, calibration_, std::vector<double>{80, 70, 60}).samples));
 }
 
+TEST_F(PaperConvergenceTest, CountsFromTheCalibrationStart) {
+  // at rest (samples 0-3) noise touches the level: counted from 0 that is the count; from the
+  // calibration start (index 4, value 70, above) the first value <= 51 is 50.5 at index 7: 4th sample
+  const std::vector<double> norm = {52, 50.8, 52, 51.5, 70, 60, 55, 50.5, 50};
+  EXPECT_EQ(paperConvergence(m_, calibration_, norm).samples, 2.0);
+  const PaperConvergence c = paperConvergence(m_, calibration_, norm, 4);
+  EXPECT_EQ(c.start, 4u);
+  EXPECT_EQ(c.samples, 4.0);
+}
+
+TEST_F(PaperConvergenceTest, TheMeanOverTheHoldWindowMustStayOnTheReachedSide) {
+  // level 51, from above. Index 2 (50) reaches it but the mean of {50, 56, 55} = 53.67 is above;
+  // index 4 (50.5) with {50.5, 51.6, 50.2}: mean 50.77 <= 51 holds, though 51.6 alone is above
+  const std::vector<double> norm = {70, 60, 50, 56, 50.5, 51.6, 50.2, 0, 50.9};
+  EXPECT_EQ(paperConvergence(m_, calibration_, norm, 0, 1).samples, 3.0);
+  EXPECT_EQ(paperConvergence(m_, calibration_, norm, 0, 3).samples, 5.0);
+  // near the end the window is shorter; a non-value (0) does not enter the mean: {50.2, 0, 50.9}
+  EXPECT_EQ(paperConvergence(m_, calibration_, std::vector<double>{70, 52, 50.2, 0, 50.9}, 0, 5).samples, 3.0);
+  // never held: the only values at or below the level are followed by higher ones
+  EXPECT_TRUE(std::isnan(paperConvergence(m_, calibration_, std::vector<double>{70, 50, 58, 50, 57}, 0, 2).samples));
+}
+
+TEST(FieldDirectionError, ATruthPerSampleIsUsedSampleBySample) {
+  // the estimate knows V = 0; the truth's V steps to (0, 50 tan 10deg, 0) at the second sample
+  const MagCalibration estimate;
+  const std::vector<MagCalibration> truth = {MagCalibration{},
+                                             {Eigen::Matrix3d::Identity(), {0, 50 * std::tan(10 * kDeg), 0}}};
+  const std::vector<Eigen::Vector3d> h = {{50, 0, 0}, {50, 0, 0}};
+  const auto e = fieldDirectionErrorsDeg(std::span(&estimate, 1), truth, h);
+  ASSERT_EQ(e.size(), 2u);
+  EXPECT_NEAR(e[0], 0.0, 1e-12);
+  EXPECT_NEAR(e[1], 10.0, 1e-10);
+}
+
+TEST(HardIronStep, TimesTheReconvergenceAndTheHeadingDeviationAfterTheStep) {
+  // 0.5 s steps; V steps by (3, 4, 0) (5 uT) at t = 2 s (index 4)
+  const std::vector<double> t = {0, 0.5, 1, 1.5, 2, 2.5, 3, 3.5, 4, 4.5};
+  std::vector<MagCalibration> truth(t.size());
+  for (std::size_t k = 4; k < t.size(); ++k) truth[k].V_uT = {3, 4, 0};
+  const std::vector<double> error = {0.5, 0.5, 0.5, 0.5, 9, 6, 4, 1.5, 1, 3};
+  // heading error (deg): 1 before the step (mean over [1, 2) s), then up to 1 + 4 = 5 within the window
+  std::vector<double> heading_deg = {7, 1, 1, 1, 2, 5, -1, 0, 30, 30};
+  std::vector<double> heading_rad;
+  for (double d : heading_deg) heading_rad.push_back(d * kDeg);
+  const HardIronStep s = hardIronStepRecovery(t, truth, error, heading_rad);
+  EXPECT_EQ(s.index, 4u);
+  EXPECT_DOUBLE_EQ(s.time_s, 2.0);
+  EXPECT_NEAR(s.step_uT, 5.0, 1e-12);
+  // the last value is 3: never below 2 again; below 5 from index 6 (t = 3): 1 s after the step
+  EXPECT_TRUE(std::isnan(s.below_2deg.time_s));
+  EXPECT_DOUBLE_EQ(s.below_5deg.time_s, 1.0);
+  // never re-converged below 2: the window runs to the end, so the 30 deg samples count: 29
+  EXPECT_NEAR(s.heading_deviation_max_deg, 29.0, 1e-9);
+  // with the last error below 2 the window ends at the first sample that stays below (index 7)
+  std::vector<double> converged = error;
+  converged.back() = 1.0;
+  const HardIronStep c = hardIronStepRecovery(t, truth, converged, heading_rad);
+  EXPECT_DOUBLE_EQ(c.below_2deg.time_s, 1.5);
+  EXPECT_NEAR(c.heading_deviation_max_deg, 4.0, 1e-9);  // 5 - 1 at index 5; -1 - 1 = -2 at index 6
+  // a constant V has no step; no heading gives no deviation
+  EXPECT_TRUE(std::isnan(hardIronStepRecovery(t, std::vector<MagCalibration>(t.size()), error).time_s));
+  EXPECT_TRUE(std::isnan(hardIronStepRecovery(t, truth, error).heading_deviation_max_deg));
+}
+
+TEST(ScoreCalibration, FinalFiguresAgainstTheFinalTruthOfASeries) {
+  const MagCalibration before{Eigen::Matrix3d::Identity(), {10, 0, 0}}, after{Eigen::Matrix3d::Identity(), {10, 6, 8}};
+  const std::vector<MagCalibration> truth = {before, after};
+  const std::vector<Eigen::Vector3d> h = {{50, 0, 0}, {0, 50, 0}};
+  const std::vector<Eigen::Vector3d> m = {{60, 0, 0}, {10, 56, 8}};
+  const std::vector<double> t = {0.0, 0.01};
+  const CalibrationScore c = scoreCalibration(t, std::span(&before, 1), truth, h, m, {}, CalibrationScoring{});
+  EXPECT_NEAR(c.hard_iron_error_uT, 10.0, 1e-12);  // |(10, 0, 0) - (10, 6, 8)|
+  EXPECT_NEAR(c.direction_error_deg[0], 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(c.hard_iron_step.time_s, 0.01);
+  EXPECT_NEAR(c.hard_iron_step.step_uT, 10.0, 1e-12);
+}
+
 TEST(ConvergenceBelow, FirstSampleFromWhichTheSeriesStaysBelow) {
   const std::vector<double> t = {0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6};
   const std::vector<double> e = {5, 3, 0.5, 2, 0.9, 0.8, 0.7};

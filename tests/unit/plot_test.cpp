@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
+
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -174,6 +176,52 @@ TEST(Figures, HeadingDeviationEulerAndSeries) {
                          std::vector<Series>{norm}, &error))
       << error;
   EXPECT_FALSE(cv::imread((dir / "h_norm.png").string()).empty());
+}
+
+
+TEST(Plot, GridTilesTheCellsAndVerticalLinesAreDrawnInTheirColour) {
+  // two cells of 400 x (44 + 300 + 40) px side by side under a 44 px title: 800 x 428
+  Figure cell;
+  cell.width_px = 400;
+  cell.panel_height_px = 300;
+  Series s;
+  s.x = {0, 10};
+  s.y = {0, 1};
+  Panel panel;
+  panel.series = {s};
+  cell.panels.push_back(panel);
+  const Rgb line_color{200, 0, 200};
+  cell.v_lines.push_back({5.0, "", line_color});
+  std::vector<Figure> cells = {cell, cell};
+  cells[1].v_lines.clear();
+  const auto path = tempDir() / "grid.png";
+  std::string error;
+  ASSERT_TRUE(writeFigureGridPng(cells, 2, "grid", path.string(), &error)) << error;
+  const cv::Mat img = cv::imread(path.string());
+  ASSERT_EQ(img.cols, 800);
+  ASSERT_EQ(img.rows, 44 + 44 + 300 + 40);
+  EXPECT_GT(countColor(img, line_color, cv::Rect(0, 0, 400, img.rows)), 100);  // a full-height line in the left cell
+  EXPECT_EQ(countColor(img, line_color, cv::Rect(400, 0, 400, img.rows)), 0);
+  EXPECT_FALSE(writeFigureGridPng({}, 2, "grid", path.string(), &error));
+  EXPECT_NE(error.find("no cell"), std::string::npos);
+}
+
+TEST(Figures, PointCloudProjectionsNineCellsForThreeClouds) {
+  std::vector<PointCloud> clouds(3);
+  for (int k = 0; k < 5000; ++k) {
+    const double a = 0.01 * k, b = 0.003 * k;
+    const Eigen::Vector3d p(50 * std::cos(a) * std::cos(b), 50 * std::sin(a) * std::cos(b), 50 * std::sin(b));
+    clouds[0].points_uT.push_back(p + Eigen::Vector3d(30, -40, 10));
+    clouds[1].points_uT.push_back(p);
+    clouds[2].points_uT.push_back(1.02 * p);
+  }
+  clouds[0].name = "raw";
+  const auto path = tempDir() / "clouds.png";
+  std::string error;
+  ASSERT_TRUE(plotPointCloudProjections(path.string(), "clouds", clouds, 50.0, 500, &error)) << error;
+  const cv::Mat img = cv::imread(path.string());
+  EXPECT_EQ(img.cols, 3 * 420);
+  EXPECT_EQ(img.rows, 44 + 3 * (44 + 358 + 40));
 }
 
 }  // namespace

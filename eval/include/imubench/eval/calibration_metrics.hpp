@@ -14,6 +14,10 @@
 //   sphericity        std and max of | |h^| - mean |h^| | relative to mean |h^|, for a set of vectors
 //   convergence (a)   the paper's fig. 8 count, see paperConvergence()
 //   convergence (b)   samples and seconds until the direction error stays below a threshold
+//   hard-iron step    when the true V changes during the run: time from the step until the direction
+//                     error stays below 2 and 5 deg again, and the heading deviation meanwhile
+// The truth may be one calibration for the whole run or one per sample (V changing, e.g. a magnet
+// attached mid-run); the "final" figures compare the final estimate with the final truth.
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -38,6 +42,9 @@ double fieldDirectionErrorRad(const MagCalibration& estimate, const MagCalibrati
 /// rules). A single estimate (size 1) is applied to every sample (the ellipsoid fit's case).
 std::vector<double> fieldDirectionErrorsDeg(std::span<const MagCalibration> estimates, const MagCalibration& truth,
                                             std::span<const Eigen::Vector3d> h_B);
+/// The same against a truth per sample (truth[k] at sample k; a single one applies to every sample).
+std::vector<double> fieldDirectionErrorsDeg(std::span<const MagCalibration> estimates,
+                                            std::span<const MagCalibration> truth, std::span<const Eigen::Vector3d> h_B);
 
 /// RMS of values[k] over mask[k] != 0 (an empty mask takes every value). A NaN value makes it NaN
 /// (a diverged estimate cannot hide); NaN when nothing is scored.
@@ -66,17 +73,25 @@ struct PaperConvergence {
   double mean_norm_uT = std::numeric_limits<double>::quiet_NaN();  ///< mean |h_wv| (uT)
   double std_norm_uT = std::numeric_limits<double>::quiet_NaN();   ///< population std of |h_wv| (uT)
   double level_uT = std::numeric_limits<double>::quiet_NaN();      ///< the level: mean + std of |h_wv| (uT)
-  double samples = std::numeric_limits<double>::quiet_NaN();       ///< the count; NaN if |h^| never reaches the level
+  double samples = std::numeric_limits<double>::quiet_NaN();       ///< the count; NaN if |h^| never holds the level
+  std::size_t start = 0;                                           ///< sample index where the count starts
 };
 
 /// The paper's convergence count (fig. 8). h_wv = W_end^-1 (m - V_end) with the final estimate;
 /// "the level just above the mean of |h_wv|" [decision] is mean + 1 std of |h_wv| over all finite
-/// readings. The count is the 1-based number of the first sample at which the online |h^| reaches
-/// the level from the side where it started: at or below it if the first value was above, at or
-/// above it if it was below. Values of field_norm_uT that are not finite or <= 0 (the estimator had
-/// no field) are not values: they neither start nor reach, but are counted.
+/// readings. [decision] The count starts at sample `start` (the first sample of the calibration
+/// window: the paper's fig. 8 data begin with its shake; before it, at rest, |h^| is steady whatever
+/// the calibration and noise crosses the level) and is the 1-based number, counted from `start`, of
+/// the first sample k at which the online |h^| reaches the level from the side where it started
+/// (at or below it if the first value was above, at or above it if it was below) and then holds it:
+/// the mean of the values among the hold_samples samples from k on (fewer at the end of the series)
+/// is not on the starting side either. A mean, not every value: the level is only one std above the
+/// mean, so a converged but noisy |h^| is above it about one sample in six. hold_samples = 1 is the
+/// plain "first reaches" count. Values of field_norm_uT that are not finite or <= 0 (the estimator
+/// had no field) are not values: they neither start, reach nor enter a mean, but are counted.
 PaperConvergence paperConvergence(std::span<const Eigen::Vector3d> m_uT, const MagCalibration& final_estimate,
-                                  std::span<const double> field_norm_uT);
+                                  std::span<const double> field_norm_uT, std::size_t start = 0,
+                                  std::size_t hold_samples = 1);
 
 /// Time until a series stays below a threshold.
 struct Convergence {
@@ -87,6 +102,23 @@ struct Convergence {
 /// First k such that values[j] < threshold for every j >= k (NaN is not below). values and t_s are
 /// sample-aligned (the shorter rules); never when the series is empty or its last value is not below.
 Convergence convergenceBelow(std::span<const double> t_s, std::span<const double> values, double threshold);
+
+/// Recovery after a step of the true hard iron (the first sample whose V differs from the one before).
+struct HardIronStep {
+  std::size_t index = 0;                                          ///< first sample with the new V
+  double time_s = std::numeric_limits<double>::quiet_NaN();       ///< its time (s)
+  double step_uT = std::numeric_limits<double>::quiet_NaN();      ///< |V after - V before| (uT)
+  Convergence below_2deg, below_5deg;  ///< of the direction error from the step on; time_s counts from the step
+  /// Largest |signed heading error - its mean over the second before the step| from the step until the
+  /// direction error stays below 2 deg (the end of the run if it never does) (deg); NaN without heading.
+  double heading_deviation_max_deg = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// The first step of the true V over the run; nullopt-like (time_s NaN) when V never changes.
+/// direction_error_deg and heading_error_signed_rad (rad, may be empty) are sample-aligned with t_s.
+HardIronStep hardIronStepRecovery(std::span<const double> t_s, std::span<const MagCalibration> truth,
+                                  std::span<const double> direction_error_deg,
+                                  std::span<const double> heading_error_signed_rad = {});
 
 /// Every calibration figure of one estimate series against the truth.
 struct CalibrationScore {
@@ -99,13 +131,29 @@ struct CalibrationScore {
   Sphericity calibrated;  ///< of W_end^-1 (m - V_end) over the mask, the final estimate on every reading
   PaperConvergence paper_convergence;  ///< NaN count when no field_norm series is given
   Convergence below_1deg, below_2deg, below_5deg;  ///< of direction_error_deg
+  HardIronStep hard_iron_step;  ///< time_s NaN when the true V is constant
+};
+
+/// How scoreCalibration() scores: which samples, where the paper's count starts, the heading error.
+struct CalibrationScoring {
+  std::span<const std::uint8_t> mask;     ///< samples of the RMS and the sphericity (empty: all)
+  std::size_t calibration_start = 0;      ///< first sample of the calibration window: the paper's count starts here
+  std::size_t paper_hold_samples = 1;     ///< the paper's count: samples the level must hold
+  std::span<const double> heading_error_signed_rad;  ///< per sample (rad), for the hard-iron step (may be empty)
 };
 
 /// Scores estimates (one per sample, or a single one for every sample; the last is "final")
-/// against truth: the direction error at every sample, its RMS over mask (empty: all samples),
-/// the final estimate's hard-, soft-iron and shape errors, the sphericity of m_uT raw and corrected
-/// by the final estimate, the paper's convergence count on field_norm_uT (may be empty) and the
-/// truth-based convergence. t_s, h_B and m_uT are sample-aligned.
+/// against truth (one per sample, or a single one; the last is "final"): the direction error at
+/// every sample, its RMS over the mask, the final estimate's hard-, soft-iron and shape errors
+/// against the final truth, the sphericity of m_uT raw and corrected by the final estimate, the
+/// paper's convergence count on field_norm_uT (may be empty), the truth-based convergence and the
+/// recovery after a step of the true V. t_s, h_B and m_uT are sample-aligned.
+CalibrationScore scoreCalibration(std::span<const double> t_s, std::span<const MagCalibration> estimates,
+                                  std::span<const MagCalibration> truth, std::span<const Eigen::Vector3d> h_B,
+                                  std::span<const Eigen::Vector3d> m_uT, std::span<const double> field_norm_uT,
+                                  const CalibrationScoring& scoring);
+
+/// The same with one truth for the whole run, the count from the first sample and no hold.
 CalibrationScore scoreCalibration(std::span<const double> t_s, std::span<const MagCalibration> estimates,
                                   const MagCalibration& truth, std::span<const Eigen::Vector3d> h_B,
                                   std::span<const Eigen::Vector3d> m_uT, std::span<const double> field_norm_uT,

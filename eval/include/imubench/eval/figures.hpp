@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "imubench/eval/plot.hpp"
 #include "imubench/eval/stop_deviation.hpp"
@@ -24,5 +25,17 @@ bool plotEuler(const std::string& path, std::span<const double> t_s, std::span<c
 /// One panel of arbitrary series (e.g. |h^| of the EKF, or xi_a and xi_m, over time).
 bool plotSeries(const std::string& path, const std::string& title, const std::string& x_label,
                 const std::string& y_label, std::span<const Series> series, std::string* error = nullptr);
+
+/// One data set of a point-cloud figure: 3-D field vectors (uT) and its name.
+struct PointCloud {
+  std::string name;
+  std::vector<Eigen::Vector3d> points_uT;
+};
+
+/// Like the paper's fig. 6: one row per cloud, three orthogonal projections (xy, yz, zx) each with
+/// the ideal circle of radius_uT about the origin, equal scales on both axes. Clouds of more than
+/// max_points points are thinned to every k-th point.
+bool plotPointCloudProjections(const std::string& path, const std::string& title, std::span<const PointCloud> clouds,
+                               double radius_uT, std::size_t max_points = 2000, std::string* error = nullptr);
 
 }  // namespace imubench::eval

@@ -29,7 +29,15 @@ struct Series {
   std::vector<double> x, y;   ///< equal length (the shorter one rules); non-finite values break the line
   SeriesStyle style = SeriesStyle::kLine;
   std::optional<Rgb> color;   ///< default: seriesColor(index of the series in its panel)
-  int line_width_px = 2;      ///< line thickness (px); markers are 8 px wide
+  int line_width_px = 2;      ///< line thickness (px)
+  int marker_radius_px = 4;   ///< marker radius (px): 4 draws 8 px wide markers, 1 a point-cloud dot
+};
+
+/// A vertical line across the panels at x (e.g. an event), with an optional label at its top.
+struct VerticalLine {
+  double x = 0.0;
+  std::string label;
+  Rgb color{90, 90, 90};
 };
 
 struct Panel {
@@ -47,6 +55,7 @@ struct Figure {
   std::vector<Panel> panels;  ///< stacked top to bottom
   std::optional<double> x_min, x_max;  ///< fixed x range; default: the data range
   bool x_log = false;         ///< logarithmic x axis
+  std::vector<VerticalLine> v_lines;  ///< across every panel, under the series; outside the x range: not drawn
   int width_px = 1200;        ///< image width (px)
   int panel_height_px = 340;  ///< height of each panel including its tick labels (px)
 };
@@ -54,6 +63,12 @@ struct Figure {
 /// Draws the figure and writes it as PNG. The file is written beside path and renamed into place,
 /// so a failure leaves no partial file. Returns false and, if error is given, why; never throws.
 bool writePlotPng(const Figure& figure, const std::string& path, std::string* error = nullptr);
+
+/// Figures side by side: cells[i] drawn as by writePlotPng (each with its own axes, its own size)
+/// at row i / columns, column i % columns, under one title. Cells of a row should share a height.
+/// Same failure behaviour as writePlotPng.
+bool writeFigureGridPng(std::span<const Figure> cells, int columns, const std::string& title,
+                        const std::string& path, std::string* error = nullptr);
 
 /// One unbroken piece of a series, ready to draw.
 struct PolylineRun {
