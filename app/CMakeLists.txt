@@ -24,11 +24,15 @@ add_library(imubench_app STATIC
   src/yaml_writer.cpp
   src/params_doc.cpp
   src/csv.cpp
+  src/numeric_csv.cpp
   src/json.cpp
   src/run_folder.cpp
   src/scenario.cpp
   src/summary.cpp
   src/run.cpp
+  src/figure_jobs.cpp
+  src/run_figures.cpp
+  src/calibration_figures.cpp
   src/allan_command.cpp
   src/cli.cpp)
 target_include_directories(imubench_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -4,6 +4,7 @@ imubench_add_test(app_config_test
           ${CMAKE_CURRENT_SOURCE_DIR}/cli/writers_test.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_input_test.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/cli/scenarios_test.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/cli/numeric_csv_test.cpp
   LIBS imubench_app)
 imubench_add_test(app_regression_test
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/regression/run_test.cpp

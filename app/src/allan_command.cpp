@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <ostream>
 #include <sstream>
@@ -13,6 +12,7 @@
 #include "imubench/app/errors.hpp"
 #include "imubench/app/format.hpp"
 #include "imubench/app/json.hpp"
+#include "imubench/app/numeric_csv.hpp"
 #include "imubench/app/run.hpp"
 #include "imubench/app/run_folder.hpp"
 #include "imubench/core/params.hpp"
@@ -29,7 +29,8 @@ const char* const kAllanUsage =
     "Overlapping Allan deviation of a recorded or simulated IMU stream (header t,gyr_x,...,acc_z\n"
     "in s, rad/s, m/s^2, uT; uniformly sampled), with the IEEE Std 952 read-offs: white noise\n"
     "(slope -1/2 line at tau = 1 s), bias instability (minimum / 0.664) and random walk (slope\n"
-    "+1/2 line at tau = 3 s). Writes allan.csv, allan.json and allan.png into DIR.\n"
+    "+1/2 line at tau = 3 s), and the sigma and correlation time of a first-order Gauss-Markov\n"
+    "bias from the curve's hump where it has one. Writes allan.csv, allan.json and allan.png into DIR.\n"
     "\n"
     "options:\n"
     "  --column LIST  comma-separated columns (default: gyr_x,gyr_y,gyr_z,acc_x,acc_y,acc_z);\n"
@@ -67,15 +68,6 @@ const Quantity* quantityOf(const std::string& column) {
   return nullptr;
 }
 
-std::vector<std::string> split(const std::string& text, char sep) {
-  std::vector<std::string> cells;
-  std::string cell;
-  std::istringstream in(text);
-  while (std::getline(in, cell, sep)) cells.push_back(cell);
-  if (!text.empty() && text.back() == sep) cells.emplace_back();
-  return cells;
-}
-
 /// The columns of a uniformly sampled stream, in file units.
 struct Stream {
   std::vector<std::vector<double>> values;  ///< one per requested column
@@ -83,86 +75,28 @@ struct Stream {
   double dt_s = 0.0;
 };
 
-/// Reads t and the requested columns. Strict: every cell a finite number, t strictly increasing
-/// and uniform within half an interval; errors name file, line and column (at most kMaxErrors).
+/// Reads t and the requested columns (readNumericColumns) and checks what the Allan deviation
+/// needs beyond that: at least 10 samples, uniform within half an interval.
 Stream readStream(const fs::path& path, const std::vector<std::string>& columns) {
   constexpr std::size_t kMaxErrors = 10;
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string() + ": cannot open the input file");
-  std::string line;
-  if (!std::getline(in, line)) throw InputError(path.string() + ":1: empty file (expected a header t,gyr_x,...)");
-  const std::vector<std::string> header = split(line, ',');
-  auto indexOf = [&](const std::string& name) -> std::optional<std::size_t> {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) return std::nullopt;
-    return static_cast<std::size_t>(it - header.begin());
-  };
-  std::vector<std::string> errors;
-  std::vector<std::size_t> index;
-  for (const std::string& name : [&] {
-         std::vector<std::string> all{"t"};
-         all.insert(all.end(), columns.begin(), columns.end());
-         return all;
-       }()) {
-    const auto i = indexOf(name);
-    if (!i) errors.push_back(path.string() + ":1: no column '" + name + "' in the header");
-    index.push_back(i.value_or(0));
-  }
-  if (!errors.empty()) throw InputError(errors);
-
-  std::vector<double> t;
-  Stream s;
-  s.values.resize(columns.size());
-  std::vector<std::size_t> line_of;  // file line of each sample, for the sampling check
-  for (std::size_t number = 2; std::getline(in, line) && errors.size() < kMaxErrors; ++number) {
-    if (line.empty()) continue;
-    const std::vector<std::string> cells = split(line, ',');
-    const std::string where = path.string() + ":" + std::to_string(number) + ": ";
-    if (cells.size() != header.size()) {
-      errors.push_back(where + std::to_string(cells.size()) + " cells, the header has " + std::to_string(header.size()));
-      continue;
-    }
-    bool ok = true;
-    std::vector<double> row(index.size());
-    for (std::size_t c = 0; c < index.size(); ++c) {
-      const std::string& cell = cells[index[c]];
-      if (!parseDouble(cell, row[c]) || !std::isfinite(row[c])) {
-        errors.push_back(where + "column '" + header[index[c]] + "' = '" + cell + "': expected a finite number");
-        ok = false;
-        break;
-      }
-    }
-    if (!ok) continue;
-    if (!t.empty() && !(row[0] > t.back())) {
-      errors.push_back(where + "t = " + formatDouble(row[0]) + " s is not after the previous t = " +
-                       formatDouble(t.back()) + " s (timestamps must increase)");
-      continue;
-    }
-    t.push_back(row[0]);
-    line_of.push_back(number);
-    for (std::size_t c = 1; c < row.size(); ++c) s.values[c - 1].push_back(row[c]);
-  }
-  if (!errors.empty()) throw InputError(errors);
+  NumericColumns read = readNumericColumns(path, columns);
+  const std::vector<double>& t = read.t_s;
   if (t.size() < 10) throw InputError(path.string() + ": " + std::to_string(t.size()) + " samples; the Allan deviation needs at least 10");
 
+  std::vector<std::string> errors;
+  Stream s;
+  s.values = std::move(read.values);
   s.samples = t.size();
   s.dt_s = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
   for (std::size_t k = 1; k < t.size() && errors.size() < kMaxErrors; ++k) {
     const double step = t[k] - t[k - 1];
     if (std::abs(step - s.dt_s) > 0.5 * s.dt_s)
-      errors.push_back(path.string() + ":" + std::to_string(line_of[k]) + ": t step " + formatDouble(step) +
+      errors.push_back(path.string() + ":" + std::to_string(read.line_of[k]) + ": t step " + formatDouble(step) +
                        " s, the mean interval is " + formatDouble(s.dt_s) +
                        " s (dropped or irregular samples; the Allan deviation needs a uniform rate)");
   }
   if (!errors.empty()) throw InputError(errors);
   return s;
-}
-
-void writeText(const fs::path& path, const std::string& text) {
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  file << text;
-  file.close();
-  if (!file) throw std::runtime_error("failed writing " + path.string());
 }
 
 }  // namespace
@@ -185,7 +119,7 @@ int allanCommand(const std::vector<std::string>& args, std::ostream& out) {
     } else if (a == "--out") {
       out_dir = next("a folder");
     } else if (a == "--column") {
-      columns = split(next("a comma-separated list of columns"), ',');
+      columns = splitCells(next("a comma-separated list of columns"), ',');
       if (columns.empty()) throw usage("--column: no column given");
       for (const std::string& c : columns)
         if (!quantityOf(c)) throw usage("--column " + c + ": expected one of gyr_x..gyr_z, acc_x..acc_z, mag_x..mag_z");
@@ -248,6 +182,8 @@ int allanCommand(const std::vector<std::string>& args, std::ostream& out) {
     json.key(columns[c] + "_tau_at_min_s").number(r.tau_at_min_s);
     json.key(columns[c] + "_minimum_is_interior").boolean(r.minimum_is_interior);
     json.key(columns[c] + "_random_walk_" + tag + "_per_rts").number(r.rate_random_walk);
+    json.key(columns[c] + "_gauss_markov_sigma_" + tag).number(r.gauss_markov_sigma);
+    json.key(columns[c] + "_gauss_markov_correlation_time_s").number(r.gauss_markov_correlation_time_s);
   }
   json.endObject();
   writeText(folder.dir() / "allan.json", json.text() + "\n");
@@ -281,7 +217,11 @@ int allanCommand(const std::vector<std::string>& args, std::ostream& out) {
     out << columns[c] << ": white noise " << formatDouble(r.white_noise_density) << " " << q.unit
         << "/sqrt(Hz), bias instability " << formatDouble(r.bias_instability) << " " << q.unit << " at tau "
         << formatDouble(r.tau_at_min_s) << " s" << (r.minimum_is_interior ? "" : " (curve end: a bound)")
-        << ", random walk " << formatDouble(r.rate_random_walk) << " " << q.unit << "/sqrt(s)\n";
+        << ", random walk " << formatDouble(r.rate_random_walk) << " " << q.unit << "/sqrt(s)";
+    if (std::isfinite(r.gauss_markov_sigma))
+      out << ", Gauss-Markov hump: sigma " << formatDouble(r.gauss_markov_sigma) << " " << q.unit << ", T_c "
+          << formatDouble(r.gauss_markov_correlation_time_s) << " s";
+    out << "\n";
   }
   out << "wrote " << folder.target().string() << "/{allan.csv,allan.json,allan.png}\n";
   return 0;

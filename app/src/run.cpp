@@ -5,19 +5,19 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
-#include <fstream>
 #include <functional>
 #include <ostream>
 #include <stdexcept>
 #include <thread>
 
+#include "imubench/app/calibration_figures.hpp"
 #include "imubench/app/csv.hpp"
+#include "imubench/app/figure_jobs.hpp"
 #include "imubench/app/json.hpp"
+#include "imubench/app/run_figures.hpp"
 #include "imubench/app/run_folder.hpp"
 #include "imubench/app/summary.hpp"
 #include "imubench/estimator/quaternion.hpp"
-#include "imubench/eval/figures.hpp"
-#include "imubench/eval/plot.hpp"
 
 namespace fs = std::filesystem;
 
@@ -60,13 +60,6 @@ void parallelFor(std::size_t count, unsigned threads, const std::function<void(s
   }
 }
 
-void writeText(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.close();
-  if (!out) throw std::runtime_error("failed writing " + path.string());
-}
-
 void writeImuCsv(const fs::path& path, const ImuStream& imu) {
   CsvWriter csv(path, {"t", "gyr_x", "gyr_y", "gyr_z", "acc_x", "acc_y", "acc_z", "mag_x", "mag_y", "mag_z"});
   for (const auto& s : imu) {
@@ -77,13 +70,18 @@ void writeImuCsv(const fs::path& path, const ImuStream& imu) {
   csv.close();
 }
 
-void writeTruthCsv(const fs::path& path, const TruthStream& truth) {
+void writeTruthCsv(const fs::path& path, const TruthStream& truth, const sim::SensorTruth& sensor_truth) {
   CsvWriter csv(path, {"t", "q_w", "q_x", "q_y", "q_z", "omega_x", "omega_y", "omega_z", "f_x", "f_y", "f_z",
-                       "h_x", "h_y", "h_z", "p_x", "p_y", "p_z", "phase"});
-  for (const auto& s : truth) {
+                       "h_x", "h_y", "h_z", "p_x", "p_y", "p_z", "phase", "disturbance", "temperature_degC",
+                       "saturated"});
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    const TruthSample& s = truth[k];
     csv << s.t_s << s.q_WB.w() << s.q_WB.x() << s.q_WB.y() << s.q_WB.z() << s.omega_B.x() << s.omega_B.y()
         << s.omega_B.z() << s.f_B.x() << s.f_B.y() << s.f_B.z() << s.h_B.x() << s.h_B.y() << s.h_B.z()
-        << s.p_W.x() << s.p_W.y() << s.p_W.z() << phaseName(s.phase);
+        << s.p_W.x() << s.p_W.y() << s.p_W.z() << phaseName(s.phase)
+        << static_cast<double>(s.disturbance)  // bitmask: bit i = disturbances[i] active
+        << sensor_truth.temperature_degC[k]
+        << static_cast<double>(sensor_truth.saturated[k]);  // bitmask: 1 gyro, 2 accel, 4 mag
     csv.endRow();
   }
   csv.close();
@@ -101,55 +99,6 @@ void writeEstimateCsv(const fs::path& path, const ImuStream& imu, const Estimato
     csv.endRow();
   }
   csv.close();
-}
-
-void checkPlot(bool ok, const std::string& file, const std::string& error) {
-  if (!ok) throw std::runtime_error("cannot draw " + file + ": " + error);
-}
-
-eval::Series lineSeries(std::string name, std::vector<double> x, std::vector<double> y) {
-  eval::Series s;
-  s.name = std::move(name);
-  s.x = std::move(x);
-  s.y = std::move(y);
-  return s;
-}
-
-/// Series of one diagnostic channel for every estimator that has it.
-std::vector<eval::Series> channelSeries(const std::vector<EstimatorResult>& results, const std::vector<double>& t,
-                                        const std::string& channel, const std::string& label) {
-  std::vector<eval::Series> series;
-  for (const auto& r : results) {
-    std::vector<double> y = r.channel(channel);
-    if (y.empty()) continue;
-    series.push_back(lineSeries(r.spec.name + " " + label, t, std::move(y)));
-  }
-  return series;
-}
-
-/// One panel per axis: the gyro-bias estimate (deg/s) of every estimator that exposes
-/// gyro_bias_{x,y,z}_radps next to the true total bias b_g_B. No panels if none does.
-eval::Figure gyroBiasFigure(const std::vector<EstimatorResult>& results, const std::vector<double>& t,
-                            const std::vector<Eigen::Vector3d>& b_g_B_true) {
-  eval::Figure figure;
-  figure.title = "Gyro bias estimate against the true bias";
-  figure.x_label = "time (s)";
-  const char* axes[] = {"x", "y", "z"};
-  for (Eigen::Index i = 0; i < 3; ++i) {
-    const std::string axis = axes[i];
-    std::vector<eval::Series> series =
-        channelSeries(results, t, "gyro_bias_" + axis + "_radps", "b^_g," + axis);
-    if (series.empty()) return {};
-    for (auto& s : series) {
-      for (double& y : s.y) y *= kRadToDeg;
-    }
-    std::vector<double> truth_dps(b_g_B_true.size());
-    for (std::size_t k = 0; k < truth_dps.size(); ++k) truth_dps[k] = b_g_B_true[k](i) * kRadToDeg;
-    series.push_back(lineSeries("true b_g," + axis, t, std::move(truth_dps)));
-    figure.panels.push_back(eval::Panel{"", "b_g," + axis + " (deg/s)", std::move(series), std::nullopt,
-                                        std::nullopt, 0.05});
-  }
-  return figure;
 }
 
 struct Stage {
@@ -193,8 +142,18 @@ eval::MagCalibration effectiveMagCalibration(const sim::SensorTruth& sensor_trut
   return {sensor_truth.soft_iron_W * sensor_truth.mag_misalignment_R, sensor_truth.hard_iron_V_uT};
 }
 
+std::vector<eval::MagCalibration> effectiveMagCalibrations(const sim::SensorTruth& sensor_truth) {
+  const eval::MagCalibration first = effectiveMagCalibration(sensor_truth);
+  if (sensor_truth.hard_iron_V_series_uT.empty()) return {first};
+  std::vector<eval::MagCalibration> series;
+  series.reserve(sensor_truth.hard_iron_V_series_uT.size());
+  for (const auto& V : sensor_truth.hard_iron_V_series_uT) series.push_back({first.W, V});
+  return series;
+}
+
 void scoreEstimator(EstimatorResult& r, const TruthStream& truth, const ImuStream& imu,
-                    const sim::SensorTruth& sensor_truth, const eval::EvalParams& params) {
+                    const sim::SensorTruth& sensor_truth, const eval::EvalParams& params,
+                    const eval::CalibrationWindowParams& window) {
   std::vector<double> t(truth.size());
   std::vector<Phase> phase(truth.size());
   std::vector<Eigen::Quaterniond> q_true(truth.size());
@@ -239,28 +198,57 @@ void scoreEstimator(EstimatorResult& r, const TruthStream& truth, const ImuStrea
     h_B[k] = truth[k].h_B;
     m_B[k] = imu[k].mag_B;
   }
-  r.calibration = eval::scoreCalibration(std::span(t).first(n), estimates, effectiveMagCalibration(sensor_truth), h_B,
-                                         m_B, r.channel("field_norm_uT"), std::span(mask).first(n));
+  const eval::PaperCountWindow count = eval::paperCountWindow(t, phase, window);
+  const eval::CalibrationScoring scoring{std::span(mask).first(n), count.start, count.hold_samples,
+                                         std::span(r.heading_error_signed_rad).first(n)};
+  r.calibration = eval::scoreCalibration(std::span(t).first(n), estimates, effectiveMagCalibrations(sensor_truth), h_B,
+                                         m_B, r.channel("field_norm_uT"), scoring);
+}
+
+void scoreDisturbances(EstimatorResult& r, const TruthStream& truth,
+                       const std::vector<sim::MagDisturbance>& disturbances, const eval::EvalParams& params) {
+  if (disturbances.empty()) return;
+  const std::size_t n = std::min(r.q_WB.size(), truth.size());
+  std::vector<double> t(n), heading_error_rad(n);
+  std::vector<std::uint8_t> label(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    t[k] = truth[k].t_s;
+    label[k] = truth[k].disturbance;
+    heading_error_rad[k] = eval::attitudeError(r.q_WB[k], truth[k].q_WB).heading_rad;
+  }
+  std::vector<eval::TimeWindow> windows;
+  for (const auto& d : disturbances) windows.push_back({sim::window(d).start_s, sim::window(d).end_s});
+  r.disturbances = eval::scoreDisturbances(t, label, windows, heading_error_rad, r.channel("xi_m"),
+                                           r.channel("mag_calibrated"), params.warmup_s);
 }
 
 EllipsoidBaseline fitEllipsoidBaseline(const TruthStream& truth, const ImuStream& imu,
-                                       const sim::SensorTruth& sensor_truth, const eval::EvalParams& params) {
+                                       const sim::SensorTruth& sensor_truth, const eval::EvalParams& params,
+                                       const eval::CalibrationWindowParams& window_params) {
   const std::size_t n = std::min(truth.size(), imu.size());
   std::vector<double> t(n);
+  std::vector<Phase> phase(n);
   std::vector<Eigen::Vector3d> h_B(n), m_B(n), window;
   for (std::size_t k = 0; k < n; ++k) {
     t[k] = truth[k].t_s;
+    phase[k] = truth[k].phase;
     h_B[k] = truth[k].h_B;
     m_B[k] = imu[k].mag_B;
-    if (truth[k].phase == Phase::kHandheld) window.push_back(m_B[k]);
+  }
+  const std::vector<std::uint8_t> in_window = eval::calibrationWindowMask(t, phase, window_params);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (in_window[k]) window.push_back(m_B[k]);
   }
   EllipsoidBaseline e;
   e.points = window.size();
   e.fit = fitEllipsoid(window);
   if (!e.fit.ok) return e;
   const eval::MagCalibration estimate{e.fit.correction.inverse(), e.fit.hard_iron_uT};
-  e.calibration = eval::scoreCalibration(t, std::span(&estimate, 1), effectiveMagCalibration(sensor_truth), h_B, m_B,
-                                         {}, eval::scoringMask(t, params.warmup_s));
+  const auto mask = eval::scoringMask(t, params.warmup_s);
+  eval::CalibrationScoring scoring;
+  scoring.mask = mask;
+  e.calibration = eval::scoreCalibration(t, std::span(&estimate, 1), effectiveMagCalibrations(sensor_truth), h_B, m_B,
+                                         {}, scoring);
   return e;
 }
 
@@ -288,8 +276,10 @@ RunResult runScenario(const Scenario& scenario, const RunOptions& options, std::
 
   auto t0 = Clock::now();
   sim::SimStats sim_stats;
-  const TruthStream truth =
-      sim::simulate(scenario.motion, scenario.environment, scenario.simulation, scenario.seed, &sim_stats);
+  // the disturbances change the field the sensor sees, so they are part of the truth
+  TruthStream truth = sim::applyMagDisturbances(
+      sim::simulate(scenario.motion, scenario.environment, scenario.simulation, scenario.seed, &sim_stats),
+      scenario.disturbances, scenario.environment);
   if (truth.size() < 2) throw std::runtime_error("the simulation produced fewer than 2 samples");
   stages.push_back({"simulate", secondsSince(t0)});
   progress << "  simulate: " << fixed(truth.back().t_s, 1) << " s of motion, " << truth.size() << " samples, "
@@ -298,14 +288,17 @@ RunResult runScenario(const Scenario& scenario, const RunOptions& options, std::
   t0 = Clock::now();
   sim::SensorTruth sensor_truth;
   const ImuStream imu = sim::measure(truth, scenario.sensor, scenario.seed, &sensor_truth);
+  // dropped samples are absent from imu: from here on the truth is that of the kept samples
+  if (sensor_truth.truth_index.size() != truth.size()) truth = sim::keptTruth(truth, sensor_truth);
   stages.push_back({"measure", secondsSince(t0)});
   progress << "  measure: " << fixed(stages.back().wall_s, 2) << " s\n";
 
   // the fit first: the *_ellipsoid estimators read the magnetometer through it
   t0 = Clock::now();
-  EllipsoidBaseline ellipsoid = fitEllipsoidBaseline(truth, imu, sensor_truth, scenario.evaluation);
+  EllipsoidBaseline ellipsoid =
+      fitEllipsoidBaseline(truth, imu, sensor_truth, scenario.evaluation, scenario.calibration_window);
   stages.push_back({"ellipsoid_fit", secondsSince(t0)});
-  progress << "  ellipsoid fit on " << ellipsoid.points << " hand-held samples: "
+  progress << "  ellipsoid fit on " << ellipsoid.points << " samples (" << eval::calibrationWindowText(scenario.calibration_window) << "): "
            << (ellipsoid.fit.ok ? "residual RMS " + fixed(ellipsoid.fit.residual_rms_uT, 3) + " uT"
                                 : "refused: " + ellipsoid.fit.refusal)
            << " in " << fixed(stages.back().wall_s, 3) << " s\n";
@@ -316,7 +309,8 @@ RunResult runScenario(const Scenario& scenario, const RunOptions& options, std::
   std::vector<EstimatorResult> results(specs.size());
   parallelFor(results.size(), threads, [&](std::size_t i) {
     results[i] = runEstimator(specs[i], imu, nominal_dt_s);
-    scoreEstimator(results[i], truth, imu, sensor_truth, scenario.evaluation);
+    scoreEstimator(results[i], truth, imu, sensor_truth, scenario.evaluation, scenario.calibration_window);
+    scoreDisturbances(results[i], truth, scenario.disturbances, scenario.evaluation);
   });
   stages.push_back({"estimate_and_score", secondsSince(t0)});
   progress << "  estimators: " << results.size() << " on " << std::min<std::size_t>(threads, results.size())
@@ -328,93 +322,16 @@ RunResult runScenario(const Scenario& scenario, const RunOptions& options, std::
   std::vector<std::string> plots;
   std::vector<std::function<void()>> jobs;
   jobs.emplace_back([&] { writeImuCsv(dir / "imu.csv", imu); });
-  jobs.emplace_back([&] { writeTruthCsv(dir / "truth.csv", truth); });
+  jobs.emplace_back([&] { writeTruthCsv(dir / "truth.csv", truth, sensor_truth); });
   for (const auto& r : results) {
     jobs.emplace_back([&] { writeEstimateCsv(dir / ("est_" + r.spec.name + ".csv"), imu, r); });
   }
-  std::vector<double> t(truth.size());
-  std::vector<Eigen::Quaterniond> q_true(truth.size());
-  for (std::size_t k = 0; k < truth.size(); ++k) {
-    t[k] = truth[k].t_s;
-    q_true[k] = truth[k].q_WB;
-  }
   if (options.plots) {
-    std::vector<std::string> names;
-    std::vector<eval::StopDeviation> deviations;
-    for (const auto& r : results) {
-      names.push_back(r.spec.name);
-      deviations.push_back(r.stops);
-    }
-    plots.push_back("heading_deviation.png");
-    jobs.emplace_back([&, names, deviations] {
-      std::string error;
-      checkPlot(eval::plotHeadingDeviation((dir / "heading_deviation.png").string(), names, deviations, &error),
-                "heading_deviation.png", error);
-    });
-    for (const auto& r : results) {
-      const std::string file = "euler_" + r.spec.name + ".png";
-      plots.push_back(file);
-      jobs.emplace_back([&, file] {
-        std::string error;
-        checkPlot(eval::plotEuler((dir / file).string(), t, q_true, r.q_WB, r.spec.name, &error), file, error);
-      });
-    }
-    std::vector<eval::Series> field = channelSeries(results, t, "field_norm_uT", "|h^|");
-    if (!field.empty()) {
-      field.push_back(
-          lineSeries("Earth field M", t, std::vector<double>(t.size(), scenario.environment.field_magnitude_uT)));
-      plots.push_back("field_norm.png");
-      jobs.emplace_back([&, field] {
-        std::string error;
-        checkPlot(eval::plotSeries((dir / "field_norm.png").string(), "Calibrated field norm |h^| of the EKF",
-                                   "time (s)", "|h^| (uT)", field, &error),
-                  "field_norm.png", error);
-      });
-    }
-    eval::Figure direction;
-    direction.title = "Calibrated field direction error against truth";
-    direction.x_label = "time (s)";
-    direction.panels = {eval::Panel{"", "direction error (deg)", {}, std::nullopt, std::nullopt, 1.0, true}};
-    for (const auto& r : results) {
-      if (r.calibration) {
-        direction.panels[0].series.push_back(lineSeries(r.spec.name, t, r.calibration->direction_error_deg));
-      }
-    }
-    if (ellipsoid.calibration) {
-      direction.panels[0].series.push_back(
-          lineSeries("ellipsoid fit (hand-held window)", t, ellipsoid.calibration->direction_error_deg));
-    }
-    if (!direction.panels[0].series.empty()) {
-      plots.push_back("field_direction_error.png");
-      jobs.emplace_back([&, direction] {
-        std::string error;
-        checkPlot(eval::writePlotPng(direction, (dir / "field_direction_error.png").string(), &error),
-                  "field_direction_error.png", error);
-      });
-    }
-    // one panel per trust function: both live in [0, 1] and would hide each other in one
-    eval::Figure trust;
-    trust.title = "Trust functions of the accelerometer (eq. 9) and magnetometer (eq. 11)";
-    trust.x_label = "time (s)";
-    trust.panels = {eval::Panel{"", "xi_a (-)", channelSeries(results, t, "xi_a", "xi_a"), 0.0, 1.05},
-                    eval::Panel{"", "xi_m (-)", channelSeries(results, t, "xi_m", "xi_m"), 0.0, 1.05}};
-    if (!trust.panels[0].series.empty()) {
-      plots.push_back("trust.png");
-      jobs.emplace_back([&, trust] {
-        std::string error;
-        checkPlot(eval::writePlotPng(trust, (dir / "trust.png").string(), &error), "trust.png", error);
-      });
-    }
-    const eval::Figure gyro_bias = gyroBiasFigure(results, t, sensor_truth.gyro_bias_B);
-    if (!gyro_bias.panels.empty()) {
-      plots.push_back("gyro_bias.png");
-      jobs.emplace_back([&, gyro_bias] {
-        std::string error;
-        checkPlot(eval::writePlotPng(gyro_bias, (dir / "gyro_bias.png").string(), &error), "gyro_bias.png", error);
-      });
-    }
+    FigureJobs figures(dir, plots, jobs);
+    addRunFigures(scenario, truth, sensor_truth, results, ellipsoid, figures);
+    addCalibrationFigures(scenario, truth, imu, results, ellipsoid, figures);
   }
-  const RunRecord record{scenario, truth.back().t_s - truth.front().t_s, sim::totalTurns(scenario.motion), results,
+  const RunRecord record{scenario, truth.back().t_s - truth.front().t_s, sim::totalTurns(scenario.motion, scenario.seed), results,
                          plots, ellipsoid};
   jobs.emplace_back([&] { writeText(dir / "resolved.yaml", resolvedYaml(scenario)); });
   jobs.emplace_back([&] { writeText(dir / "metrics.json", metricsJson(record)); });

@@ -15,6 +15,7 @@
 #include "imubench/app/params_doc.hpp"
 #include "imubench/app/yaml_reader.hpp"
 #include "imubench/app/yaml_writer.hpp"
+#include "imubench/sim/sensor_timing.hpp"
 
 namespace imubench::app {
 namespace {
@@ -71,7 +72,9 @@ class ScenarioParser {
       const std::string where = name != nullptr ? locate(file_, name->Mark()) : top.where();
       errors_.push_back(where + "name = \"" + s.name + "\": required, letters, digits, _ or -");
     }
+    checkTimingAgainstSampleRate(top, s);
     readMotion(top, s.motion);
+    readDisturbances(top, s);
     readEstimators(top, s.estimators);
     top.reportUnknownKeys();
     if (!errors_.empty()) throw InputError(errors_);
@@ -79,6 +82,17 @@ class ScenarioParser {
   }
 
  private:
+  /// The sensor timing rules that need the sample rate, which another group holds; checked here
+  /// so they are input errors before anything runs rather than a failed run.
+  void checkTimingAgainstSampleRate(YamlReader& top, const Scenario& s) {
+    if (!(s.simulation.sample_rate_hz > 0.0)) return;  // reported by its own range check
+    const double dt_s = 1.0 / s.simulation.sample_rate_hz;
+    const YAML::Node* sensor = top.take("sensor");
+    for (const auto& p : sim::timingProblems(s.sensor.timing, dt_s, dt_s, "sensor.timing")) {
+      errors_.push_back((sensor != nullptr ? locate(file_, sensor->Mark()) : top.where()) + p);
+    }
+  }
+
   /// One item of a list of tagged maps: checks it is a map with a known `type`, emplaces that
   /// alternative and reads its fields (and, for a repeat block, its phases).
   template <class Variant>
@@ -152,6 +166,18 @@ class ScenarioParser {
       if (p.rfind(struct_path, 0) == 0) p.replace(0, struct_path.size(), "motion");
       errors_.push_back(locate(file_, list->Mark()) + p);
     }
+  }
+
+  /// Optional: absent or [] is the undisturbed Earth field. Needs the environment read first.
+  void readDisturbances(YamlReader& top, Scenario& s) {
+    const YAML::Node* list = top.take("disturbances");
+    if (list == nullptr || (list->IsSequence() && list->size() == 0)) return;
+    const std::size_t before = errors_.size();
+    readList(*list, "disturbances", s.disturbances);
+    if (errors_.size() != before) return;  // cross-item rules only on a well-formed list
+    std::vector<std::string> problems;
+    sim::validateDisturbances(s.disturbances, s.environment, "disturbances", problems);
+    for (const auto& p : problems) errors_.push_back(locate(file_, list->Mark()) + p);
   }
 
   void readEstimators(YamlReader& top, std::vector<EstimatorSpec>& specs) {
@@ -273,6 +299,9 @@ std::string resolvedYaml(const Scenario& scenario) {
   s.visitHeader(top);
   top.line("motion", "", "");
   for (auto& step : s.motion.steps) writeStep(out, 4, step);
+  top.line("disturbances", s.disturbances.empty() ? "[]" : "",
+           "labelled magnetic disturbances; bit i of truth.csv's disturbance column = item i");
+  for (auto& disturbance : s.disturbances) writeStep(out, 4, disturbance);
   top.line("estimators", "", "");
   for (auto& spec : s.estimators) {
     YamlWriter item(out, 4, true);
@@ -296,6 +325,10 @@ std::string parametersMarkdown() {
   md += "\n### `motion`: a list of phases, each `{type: <name>, ...}`\n";
   documentSteps<sim::MotionStep>(md, "motion[]", indicesOf<sim::MotionStep>());
   md += "\n`repeat` also takes `phases:`, a list of the phases above (not `repeat`): one cycle.\n";
+  md += "\n### `disturbances`: an optional list of magnetic disturbances, each `{type: <name>, ...}`\n";
+  md += "\nAt most 8, windows may overlap. Bit i of truth.csv's `disturbance` column is set while item i's window "
+        "[start_s, end_s] contains t. Field changes are in W (ENU); see sim/mag_disturbance.hpp for the model.\n";
+  documentSteps<sim::MagDisturbance>(md, "disturbances[]", indicesOf<sim::MagDisturbance>());
   md += "\n### `estimators`: a list of `{name: <[a-z0-9_]+, unique>, type: <name>, params: {...}}`\n";
   for (const auto& [type_name, type] : estimatorTypes()) {
     EstimatorSpec spec;

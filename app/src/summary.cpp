@@ -65,6 +65,17 @@ void writeCalibration(JsonWriter& json, const eval::CalibrationScore& c) {
   json.key("convergence_samples_1deg").number(c.below_1deg.samples);
   json.key("convergence_samples_2deg").number(c.below_2deg.samples);
   json.key("convergence_samples_5deg").number(c.below_5deg.samples);
+  json.key("convergence_start_sample_paper").integer(static_cast<std::int64_t>(c.paper_convergence.start));
+  if (std::isfinite(c.hard_iron_step.time_s)) {
+    const eval::HardIronStep& step = c.hard_iron_step;
+    json.key("hard_iron_step").beginObject();
+    json.key("time_s").number(step.time_s);
+    json.key("step_uT").number(step.step_uT);
+    json.key("reconvergence_time_2deg_s").number(step.below_2deg.time_s);
+    json.key("reconvergence_time_5deg_s").number(step.below_5deg.time_s);
+    json.key("heading_deviation_max_deg").number(step.heading_deviation_max_deg);
+    json.endObject();
+  }
 }
 
 void writeVector(JsonWriter& json, const Eigen::Vector3d& v) {
@@ -73,9 +84,9 @@ void writeVector(JsonWriter& json, const Eigen::Vector3d& v) {
   json.endArray();
 }
 
-void writeEllipsoid(JsonWriter& json, const EllipsoidBaseline& e) {
+void writeEllipsoid(JsonWriter& json, const EllipsoidBaseline& e, const eval::CalibrationWindowParams& window) {
   json.key("ellipsoid_fit").beginObject();
-  json.key("window").string(phaseName(Phase::kHandheld));
+  json.key("window").string(eval::calibrationWindowText(window));
   json.key("points").integer(static_cast<std::int64_t>(e.points));
   json.key("ok").boolean(e.fit.ok);
   if (!e.fit.ok) json.key("refusal").string(e.fit.refusal);
@@ -92,6 +103,42 @@ void writeEllipsoid(JsonWriter& json, const EllipsoidBaseline& e) {
   json.key("solver_report").string(e.fit.solver_report);
   if (e.calibration) writeCalibration(json, *e.calibration);
   json.endObject();
+}
+
+std::string disturbanceType(const sim::MagDisturbance& d) {
+  return std::visit([](const auto& x) { return std::string(x.kType); }, d);
+}
+
+/// Per labelled window (eval/disturbance_metrics.hpp); the xi_m figures only for estimators with xi_m.
+void writeDisturbances(JsonWriter& json, const eval::DisturbanceScore& score,
+                       const std::vector<sim::MagDisturbance>& list) {
+  json.key("disturbances").beginArray();
+  for (std::size_t i = 0; i < score.windows.size(); ++i) {
+    const eval::DisturbanceWindowScore& w = score.windows[i];
+    json.beginObject();
+    json.key("label_bit").integer(static_cast<std::int64_t>(i));
+    json.key("type").string(i < list.size() ? disturbanceType(list[i]) : "");
+    json.key("start_s").number(w.window.start_s);
+    json.key("end_s").number(w.window.end_s);
+    json.key("samples").integer(static_cast<std::int64_t>(w.samples));
+    json.key("heading_rmse_deg").number(w.heading_rmse_deg);
+    json.key("heading_max_deg").number(w.heading_max_deg);
+    json.key("heading_rmse_before_deg").number(w.heading_rmse_before_deg);
+    json.key("recovery_span_s").number(w.recovery_span_s);
+    json.key("recovery_heading_rmse_deg").number(w.recovery_heading_rmse_deg);
+    json.key("recovery_heading_max_deg").number(w.recovery_heading_max_deg);
+    json.key("recovery_time_s").number(w.recovery_time_s);
+    if (score.has_xi_m) {
+      json.key("xi_m_detected_fraction").number(w.xi_m_detected_fraction);
+      json.key("xi_m_detection_delay_s").number(w.xi_m_detection_delay_s);
+    }
+    json.endObject();
+  }
+  json.endArray();
+  if (score.has_xi_m) {
+    json.key("xi_m_false_alarm_fraction").number(score.xi_m_false_alarm_fraction);
+    json.key("samples_undisturbed").integer(static_cast<std::int64_t>(score.samples_undisturbed));
+  }
 }
 
 /// x with its unit, or "n/a" without one.
@@ -149,10 +196,11 @@ std::string metricsJson(const RunRecord& run) {
       json.key("inclination_max_outside_free_accel_deg").number(e.free_accel.outside.inclination_max_deg);
       json.key("samples_free_accel").integer(static_cast<std::int64_t>(e.free_accel.inside.samples_scored));
     }
+    if (e.disturbances) writeDisturbances(json, *e.disturbances, run.scenario.disturbances);
     json.endObject();
   }
   json.endObject();
-  writeEllipsoid(json, run.ellipsoid);
+  writeEllipsoid(json, run.ellipsoid, run.scenario.calibration_window);
   json.endObject();
   return json.text();
 }
@@ -210,6 +258,40 @@ std::string summaryMarkdown(const RunRecord& run) {
     }
   }
 
+  if (!s.disturbances.empty()) {
+    md += "\n## Heading under magnetic disturbance\n\n";
+    md += "Absolute heading error inside each labelled window, over the " + fixed(eval::kBeforeSpan_s, 0) +
+          " s before it, and over the " + fixed(eval::kRecoverySpan_s, 0) +
+          " s after it (cut at the next window); recovery: time after the window's end from which the error stays "
+          "below " + fixed(eval::kRecoveryTolerance_deg, 0) +
+          "° for the rest of that span. Detection: fraction of the window's samples with xi_m < 0.5, and the delay "
+          "of the first one (where the estimator fuses the field).\n\n";
+    md += "| estimator | window | RMSE inside | max inside | RMSE before | RMSE after | max after | recovery | "
+          "xi_m < 0.5 | delay |\n|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& e : run.estimators) {
+      if (!e.disturbances) continue;
+      for (std::size_t i = 0; i < e.disturbances->windows.size(); ++i) {
+        const eval::DisturbanceWindowScore& w = e.disturbances->windows[i];
+        const bool xi = e.disturbances->has_xi_m;
+        md += "| `" + e.spec.name + "` | " + std::to_string(i + 1) + ": " + disturbanceType(s.disturbances[i]) +
+              ", " + fixed(w.window.start_s, 0) + "-" + fixed(w.window.end_s, 0) + " s | " +
+              fixed(w.heading_rmse_deg, 2) + "° | " + fixed(w.heading_max_deg, 2) + "° | " +
+              fixed(w.heading_rmse_before_deg, 2) + "° | " + fixed(w.recovery_heading_rmse_deg, 2) + "° | " +
+              fixed(w.recovery_heading_max_deg, 2) + "° | " + withUnit(w.recovery_time_s, 1, " s") + " | " +
+              (xi ? withUnit(100.0 * w.xi_m_detected_fraction, 1, " %") : "-") + " | " +
+              (xi ? withUnit(w.xi_m_detection_delay_s, 2, " s") : "-") + " |\n";
+      }
+    }
+    md += "\nFalse alarms (undisturbed samples with xi_m < 0.5, t >= " + fixed(s.evaluation.warmup_s, 1) +
+          " s, field fused):";
+    for (const auto& e : run.estimators) {
+      if (e.disturbances && e.disturbances->has_xi_m) {
+        md += " `" + e.spec.name + "` " + withUnit(100.0 * e.disturbances->xi_m_false_alarm_fraction, 2, " %") + ";";
+      }
+    }
+    md += "\n";
+  }
+
   const EllipsoidBaseline& ellipsoid = run.ellipsoid;
   bool any_calibration = ellipsoid.calibration.has_value();
   for (const auto& e : run.estimators) any_calibration = any_calibration || e.calibration.has_value();
@@ -219,15 +301,36 @@ std::string summaryMarkdown(const RunRecord& run) {
           "angle between W^^-1 (W h + V - V^) and h, RMS over t >= " +
           fixed(s.evaluation.warmup_s, 1) +
           " s; iron errors of the final estimate (ellipsoid fit: W^ = A^-1, V^ = b); convergence: the paper's fig. 8 "
-          "count (the sample at which |h^| first reaches mean + 1 std of |h_wv|) and the time from which the "
-          "direction error stays below 1°, 2°, 5°.\n\n";
+          "count (samples from the start of the calibration window until |h^| reaches mean + 1 std of |h_wv| and its "
+          "mean over the next " +
+          fixed(s.calibration_window.paper_count_hold_s, 2) +
+          " s holds it) and the time from which the direction error stays below 1°, 2°, 5°.\n\n";
     md += "| calibration | direction error RMS | hard-iron error | soft-iron error (scale-free) | shape error | "
           "paper count | < 1° from | < 2° from | < 5° from | calibrated at |\n|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& e : run.estimators) {
       if (e.calibration) md += calibrationRow("`" + e.spec.name + "`", *e.calibration, e.mag_calibrated_time_s);
     }
     if (ellipsoid.calibration) {
-      md += calibrationRow("ellipsoid fit (hand-held)", *ellipsoid.calibration, std::nan(""));
+      md += calibrationRow("ellipsoid fit (" + eval::calibrationWindowText(s.calibration_window) + ")",
+                           *ellipsoid.calibration, std::nan(""));
+    }
+    const eval::HardIronStep* step = nullptr;
+    for (const auto& e : run.estimators) {
+      if (!step && e.calibration && std::isfinite(e.calibration->hard_iron_step.time_s)) step = &e.calibration->hard_iron_step;
+    }
+    if (step) {
+      md += "\nHard-iron step of " + fixed(step->step_uT, 2) + " uT at t = " + fixed(step->time_s, 2) +
+            " s: time after it until the direction error stays below 2° and 5°, and the largest heading deviation "
+            "from the mean heading error of the second before the step until the 2° re-convergence.\n\n"
+            "| calibration | < 2° after | < 5° after | heading deviation max |\n|---|---|---|---|\n";
+      const auto stepRow = [&](const std::string& name, const eval::HardIronStep& h) {
+        md += "| " + name + " | " + withUnit(h.below_2deg.time_s, 2, " s") + " | " + withUnit(h.below_5deg.time_s, 2, " s") +
+              " | " + withUnit(h.heading_deviation_max_deg, 2, "°") + " |\n";
+      };
+      for (const auto& e : run.estimators) {
+        if (e.calibration) stepRow("`" + e.spec.name + "`", e.calibration->hard_iron_step);
+      }
+      if (ellipsoid.calibration) stepRow("ellipsoid fit", ellipsoid.calibration->hard_iron_step);
     }
     md += "\nSphericity over t >= " + fixed(s.evaluation.warmup_s, 1) +
           " s (the paper's figs. 6 and 7): std and max of |h| - mean |h| relative to the mean; calibrated data are "
@@ -242,7 +345,8 @@ std::string summaryMarkdown(const RunRecord& run) {
       if (e.calibration) md += sphericityRow("`" + e.spec.name + "`", e.calibration->calibrated);
     }
   }
-  md += "\nEllipsoid fit on the " + std::to_string(ellipsoid.points) + " hand-held samples: " +
+  md += "\nEllipsoid fit on the " + std::to_string(ellipsoid.points) + " samples of the calibration window (" +
+        eval::calibrationWindowText(s.calibration_window) + "): " +
         (ellipsoid.fit.ok ? "residual RMS " + fixed(ellipsoid.fit.residual_rms_uT, 3) + " uT, coverage " +
                                 fixed(ellipsoid.fit.coverage, 3) + ", " + std::to_string(ellipsoid.fit.iterations) +
                                 " iterations."

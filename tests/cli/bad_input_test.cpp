@@ -45,7 +45,7 @@ class BadInput : public ::testing::Test {
 TEST_F(BadInput, UnknownTopLevelKey) {
   const std::string text = kShortScenario + "sensr: {}\n";
   const std::string err = runExpectingBadInput(text);
-  EXPECT_NE(err.find(at(text, "sensr") + "1: sensr: unknown key (valid keys: description, environment, "
+  EXPECT_NE(err.find(at(text, "sensr") + "1: sensr: unknown key (valid keys: calibration_window, description, disturbances, environment, "
                      "estimators, evaluation, motion, name, seed, sensor, simulation)"),
             std::string::npos)
       << err;

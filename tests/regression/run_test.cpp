@@ -70,7 +70,7 @@ TEST_F(ShortRun, WritesTheDocumentedFiles) {
   const CsvTable truth = readCsv(*root_ / "a" / "truth.csv");
   EXPECT_EQ(truth.header, (std::vector<std::string>{"t", "q_w", "q_x", "q_y", "q_z", "omega_x", "omega_y", "omega_z",
                                                     "f_x", "f_y", "f_z", "h_x", "h_y", "h_z", "p_x", "p_y", "p_z",
-                                                    "phase"}));
+                                                    "phase", "disturbance", "temperature_degC", "saturated"}));
   EXPECT_EQ(truth.rows.size(), 2001u);  // 20 s at 100 Hz, both ends
   const CsvTable imu = readCsv(*root_ / "a" / "imu.csv");
   EXPECT_EQ(imu.header, (std::vector<std::string>{"t", "gyr_x", "gyr_y", "gyr_z", "acc_x", "acc_y", "acc_z", "mag_x",

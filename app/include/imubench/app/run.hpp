@@ -19,6 +19,8 @@
 #include "imubench/core/streams.hpp"
 #include "imubench/eval/attitude_error.hpp"
 #include "imubench/eval/calibration_metrics.hpp"
+#include "imubench/eval/calibration_window.hpp"
+#include "imubench/eval/disturbance_metrics.hpp"
 #include "imubench/eval/phase_split.hpp"
 #include "imubench/eval/stop_deviation.hpp"
 #include "imubench/magfit/ellipsoid_fit.hpp"
@@ -49,6 +51,8 @@ struct EstimatorResult {
   /// Attitude error inside and outside the free-acceleration phases (t >= warmup_s); reported only
   /// when free_accel.inside.samples_scored > 0.
   eval::FreeAccelerationSplit free_accel;
+  /// Heading error and xi_m per labelled magnetic disturbance window (scenarios with disturbances).
+  std::optional<eval::DisturbanceScore> disturbances;
 
   /// One diagnostic channel over the run (empty if the estimator has no such channel).
   std::vector<double> channel(const std::string& name) const;
@@ -60,13 +64,23 @@ EstimatorResult runEstimator(const EstimatorSpec& spec, const ImuStream& imu, do
 /// The calibration the magnetometer readings follow, m = W R_mis h_B + V: the reference that
 /// estimates of W are scored against (an estimator cannot tell misalignment from soft iron).
 eval::MagCalibration effectiveMagCalibration(const sim::SensorTruth& sensor_truth);
+/// The same per sample, with the hard iron V in effect at each (a hard-iron step changes it); a
+/// single calibration when the sensor truth has no V series.
+std::vector<eval::MagCalibration> effectiveMagCalibrations(const sim::SensorTruth& sensor_truth);
 
-/// Scores an estimator's output against the truth (attitude, stops, calibration).
+/// Scores an estimator's output against the truth (attitude, stops, calibration). The paper's
+/// convergence count starts at the first sample of the calibration window.
 void scoreEstimator(EstimatorResult& result, const TruthStream& truth, const ImuStream& imu,
-                    const sim::SensorTruth& sensor_truth, const eval::EvalParams& params);
+                    const sim::SensorTruth& sensor_truth, const eval::EvalParams& params,
+                    const eval::CalibrationWindowParams& window = {});
 
-/// The batch ellipsoid fit (the baseline the paper argues against) on the hand-held window
-/// (truth phase == handheld), scored like an estimator's final calibration with W^ = A^-1, V^ = b.
+/// Scores the heading error and xi_m against the truth's disturbance labels (no-op without
+/// disturbances); xi_m counts only where the estimator fuses the field (its mag_calibrated flag).
+void scoreDisturbances(EstimatorResult& result, const TruthStream& truth,
+                       const std::vector<sim::MagDisturbance>& disturbances, const eval::EvalParams& params);
+
+/// The batch ellipsoid fit (the baseline the paper argues against) on the calibration window (by
+/// default truth phase == handheld), scored like an estimator's final calibration with W^ = A^-1, V^ = b.
 struct EllipsoidBaseline {
   std::size_t points = 0;       ///< magnetometer readings in the window
   EllipsoidFitResult fit;       ///< refused fits keep their reason in fit.refusal
@@ -75,7 +89,8 @@ struct EllipsoidBaseline {
 
 /// Fits and scores the baseline; the direction error RMS and sphericity use params' scoring mask.
 EllipsoidBaseline fitEllipsoidBaseline(const TruthStream& truth, const ImuStream& imu,
-                                       const sim::SensorTruth& sensor_truth, const eval::EvalParams& params);
+                                       const sim::SensorTruth& sensor_truth, const eval::EvalParams& params,
+                                       const eval::CalibrationWindowParams& window = {});
 
 /// The specs with the fit's A and b as mag_calibration of every mahony9_ellipsoid /
 /// madgwick9_ellipsoid. [decision] If the fit refused and such an estimator is listed, the run

@@ -4,6 +4,7 @@
 // overwrites an existing folder unless forced, and a failed run leaves nothing that looks complete.
 
 #include <filesystem>
+#include <string>
 
 namespace imubench::app {
 
@@ -31,5 +32,8 @@ class RunFolder {
   bool force_;
   bool committed_ = false;
 };
+
+/// Writes text to path (created or truncated). Throws std::runtime_error naming the file on failure.
+void writeText(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace imubench::app

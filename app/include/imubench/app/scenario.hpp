@@ -9,9 +9,11 @@
 //   simulation: {...}                   # sim::SimParams
 //   environment: {...}                  # sim::Environment
 //   motion: [{type: rest, ...}, {type: repeat, until_s: 670, phases: [...]}, ...]
+//   disturbances: [{type: dipole, start_s: 60, end_s: 90, ...}, ...]   # optional, at most 8
 //   sensor: {gyro: {...}, accel: {...}, mag: {...}}
 //   estimators: [{name: paper, type: paper, params: {...}}, ...]
 //   evaluation: {...}                   # eval::EvalParams
+//   calibration_window: {...}           # eval::CalibrationWindowParams (ellipsoid fit, paper count)
 
 #include <cstdint>
 #include <filesystem>
@@ -19,8 +21,10 @@
 #include <vector>
 
 #include "imubench/estimator/registry.hpp"
+#include "imubench/eval/calibration_window.hpp"
 #include "imubench/eval/stop_deviation.hpp"
 #include "imubench/sim/environment.hpp"
+#include "imubench/sim/mag_disturbance.hpp"
 #include "imubench/sim/motion.hpp"
 #include "imubench/sim/sensor_model.hpp"
 #include "imubench/sim/simulate.hpp"
@@ -34,9 +38,11 @@ struct Scenario {
   sim::SimParams simulation;
   sim::Environment environment;
   sim::MotionScript motion;
+  std::vector<sim::MagDisturbance> disturbances;  ///< labelled field disturbances, in list order (bit i = item i)
   sim::SensorParams sensor;
   std::vector<EstimatorSpec> estimators;  ///< at least one, unique names
   eval::EvalParams evaluation;
+  eval::CalibrationWindowParams calibration_window;  ///< the ellipsoid fit's samples; where the paper's count starts
 
   /// The plain members (not motion and estimators, which are lists of tagged items).
   template <class V>
@@ -49,6 +55,7 @@ struct Scenario {
     v.group("environment", environment);
     v.group("sensor", sensor);
     v.group("evaluation", evaluation);
+    v.group("calibration_window", calibration_window);
   }
 };
 

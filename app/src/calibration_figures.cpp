@@ -1,0 +1,137 @@
+#include "imubench/app/calibration_figures.hpp"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "imubench/eval/figures.hpp"
+#include "imubench/eval/plot.hpp"
+
+namespace imubench::app {
+namespace {
+
+/// The final V^, W^ of an estimator that exposes them (hard_iron_*_uT, soft_iron_rc channels).
+eval::MagCalibration finalCalibration(const EstimatorResult& r) {
+  eval::MagCalibration c;
+  const char* axes[] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    c.V_uT(i) = r.channel(std::string("hard_iron_") + axes[i] + "_uT").back();
+    for (int j = 0; j < 3; ++j) c.W(i, j) = r.channel("soft_iron_" + std::to_string(i) + std::to_string(j)).back();
+  }
+  return c;
+}
+
+std::vector<Eigen::Vector3d> corrected(const ImuStream& imu, const eval::MagCalibration& c) {
+  const auto lu = c.W.partialPivLu();
+  std::vector<Eigen::Vector3d> h;
+  h.reserve(imu.size());
+  for (const auto& s : imu) h.push_back(lu.solve(s.mag_B - c.V_uT));
+  return h;
+}
+
+std::vector<double> distanceFromSphere(const std::vector<Eigen::Vector3d>& h, double M) {
+  std::vector<double> d(h.size());
+  for (std::size_t k = 0; k < h.size(); ++k) d[k] = h[k].norm() - M;
+  return d;
+}
+
+std::string number(const char* fmt, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, fmt, v);
+  return buf;
+}
+
+}  // namespace
+
+void addCalibrationFigures(const Scenario& scenario, const TruthStream& truth, const ImuStream& imu,
+                           const std::vector<EstimatorResult>& results, const EllipsoidBaseline& ellipsoid,
+                           FigureJobs& figures) {
+  const auto ekf = std::find_if(results.begin(), results.end(), [](const auto& r) { return r.calibration.has_value(); });
+  const bool fit = ellipsoid.calibration.has_value();
+  if (ekf == results.end() && !fit) return;
+  const double M = scenario.environment.field_magnitude_uT;
+  const std::vector<double> t = sampleTimes(truth);
+
+  // the three data sets of figs. 6 and 7
+  std::vector<eval::PointCloud> clouds;
+  std::vector<Eigen::Vector3d> raw;
+  for (const auto& s : imu) raw.push_back(s.mag_B);
+  clouds.push_back({"raw", raw});
+  if (fit) clouds.push_back({"ellipsoid fit", corrected(imu, {ellipsoid.fit.correction.inverse(), ellipsoid.fit.hard_iron_uT})});
+  if (ekf != results.end()) clouds.push_back({ekf->spec.name + " (final)", corrected(imu, finalCalibration(*ekf))});
+  figures.add("calibration_point_clouds.png", [clouds, M](const std::string& path, std::string* error) {
+    return eval::plotPointCloudProjections(path, "Magnetometer readings: raw and calibrated, with the ideal circle |h| = M",
+                                           clouds, M, 2000, error);
+  });
+
+  eval::Figure distance;
+  distance.title = "Distance from the ideal sphere, |h^| - M";
+  distance.x_label = "time (s)";
+  for (const auto& cloud : clouds) {
+    eval::Panel p;
+    p.y_label = cloud.name + " (uT)";
+    p.series = {lineSeries(cloud.name, t, distanceFromSphere(cloud.points_uT, M))};
+    p.min_y_span = 1.0;
+    distance.panels.push_back(std::move(p));
+  }
+  distance.panel_height_px = 240;
+  figures.add("calibration_sphere_distance.png", std::move(distance));
+
+  if (ekf == results.end()) return;
+  const eval::CalibrationScore& score = *ekf->calibration;
+
+  // fig. 8: the first seconds of the calibration window
+  const eval::PaperConvergence& pc = score.paper_convergence;
+  const std::vector<double> norm = ekf->channel("field_norm_uT");
+  if (!norm.empty() && pc.start < t.size()) {
+    const double t_start = t[pc.start];
+    const double t_end = std::min(t.back(), t_start + 5.0);
+    std::vector<double> tw, h_online, h_wv;
+    const std::vector<Eigen::Vector3d> final_h = clouds.back().points_uT;
+    for (std::size_t k = pc.start > 50 ? pc.start - 50 : 0; k < t.size() && t[k] <= t_end; ++k) {
+      tw.push_back(t[k]);
+      h_online.push_back(norm[k] > 0.0 ? norm[k] : std::nan(""));
+      h_wv.push_back(final_h[k].norm());
+    }
+    eval::Panel p;
+    p.y_label = "|h| (uT)";
+    p.series = {lineSeries("|h^| online (" + ekf->spec.name + ")", tw, h_online), lineSeries("|h_wv|, final estimate", tw, h_wv),
+                lineSeries("level " + number("%.2f", pc.level_uT) + " uT", {tw.front(), tw.back()},
+                       {pc.level_uT, pc.level_uT})};
+    eval::Figure f;
+    f.v_lines.push_back({t_start, "calibration starts"});
+    if (std::isfinite(pc.samples)) {
+      const double t_count = t[pc.start + static_cast<std::size_t>(pc.samples) - 1];
+      f.v_lines.push_back({t_count, "count " + number("%.0f", pc.samples), eval::Rgb{214, 39, 40}});
+    }
+    f.title = "Convergence of |h^| to |h_wv| after calibration starts (the paper's fig. 8)";
+    f.x_label = "time (s)";
+    f.panels.push_back(std::move(p));
+    f.panel_height_px = 420;
+    figures.add("calibration_convergence.png", std::move(f));
+  }
+
+  // the direction error next to the observability that explains it
+  const std::vector<double> observability = ekf->channel("observability");
+  if (!observability.empty()) {
+    eval::Panel error_panel;
+    error_panel.y_label = "direction error (deg)";
+    error_panel.series = {lineSeries(ekf->spec.name, t, score.direction_error_deg)};
+    error_panel.y_log = true;
+    if (fit) error_panel.series.push_back(lineSeries("ellipsoid fit", t, ellipsoid.calibration->direction_error_deg));
+    eval::Panel obs_panel;
+    obs_panel.y_label = "observability (-)";
+    obs_panel.series = {lineSeries(ekf->spec.name, t, observability)};
+    obs_panel.y_log = true;
+    eval::Figure f;
+    if (std::isfinite(score.hard_iron_step.time_s)) f.v_lines.push_back({score.hard_iron_step.time_s, "hard-iron step"});
+    f.title = "Field direction error and the EKF's observability (smallest eigenvalue of the direction information)";
+    f.x_label = "time (s)";
+    f.panels = {std::move(error_panel), std::move(obs_panel)};
+    figures.add("calibration_observability.png", std::move(f));
+  }
+}
+
+}  // namespace imubench::app

@@ -1,0 +1,47 @@
+#include "imubench/app/figure_jobs.hpp"
+
+#include <stdexcept>
+#include <utility>
+
+namespace imubench::app {
+
+void FigureJobs::add(const std::string& file, Draw draw) {
+  plots_.push_back(file);
+  jobs_.emplace_back([path = (dir_ / file).string(), file, draw = std::move(draw)] {
+    std::string error;
+    if (!draw(path, &error)) throw std::runtime_error("cannot draw " + file + ": " + error);
+  });
+}
+
+void FigureJobs::add(const std::string& file, eval::Figure figure) {
+  add(file, [figure = std::move(figure)](const std::string& path, std::string* error) {
+    return eval::writePlotPng(figure, path, error);
+  });
+}
+
+eval::Series lineSeries(std::string name, std::vector<double> x, std::vector<double> y) {
+  eval::Series s;
+  s.name = std::move(name);
+  s.x = std::move(x);
+  s.y = std::move(y);
+  return s;
+}
+
+std::vector<eval::Series> channelSeries(const std::vector<EstimatorResult>& results, const std::vector<double>& t,
+                                        const std::string& channel, const std::string& label) {
+  std::vector<eval::Series> series;
+  for (const auto& r : results) {
+    std::vector<double> y = r.channel(channel);
+    if (y.empty()) continue;
+    series.push_back(lineSeries(r.spec.name + " " + label, t, std::move(y)));
+  }
+  return series;
+}
+
+std::vector<double> sampleTimes(const TruthStream& truth) {
+  std::vector<double> t(truth.size());
+  for (std::size_t k = 0; k < truth.size(); ++k) t[k] = truth[k].t_s;
+  return t;
+}
+
+}  // namespace imubench::app
