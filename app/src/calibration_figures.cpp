@@ -1,9 +1,9 @@
+#include "imubench/core/format.hpp"
 #include "imubench/app/calibration_figures.hpp"
 
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
 #include "imubench/eval/figures.hpp"
@@ -35,12 +35,6 @@ std::vector<double> distanceFromSphere(const std::vector<Eigen::Vector3d>& h, do
   std::vector<double> d(h.size());
   for (std::size_t k = 0; k < h.size(); ++k) d[k] = h[k].norm() - M;
   return d;
-}
-
-std::string number(const char* fmt, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, v);
-  return buf;
 }
 
 }  // namespace
@@ -98,13 +92,13 @@ void addCalibrationFigures(const Scenario& scenario, const TruthStream& truth, c
     eval::Panel p;
     p.y_label = "|h| (uT)";
     p.series = {lineSeries("|h^| online (" + ekf->spec.name + ")", tw, h_online), lineSeries("|h_wv|, final estimate", tw, h_wv),
-                lineSeries("level " + number("%.2f", pc.level_uT) + " uT", {tw.front(), tw.back()},
+                lineSeries("level " + formatNumber("%.2f", pc.level_uT) + " uT", {tw.front(), tw.back()},
                        {pc.level_uT, pc.level_uT})};
     eval::Figure f;
     f.v_lines.push_back({t_start, "calibration starts"});
     if (std::isfinite(pc.samples)) {
       const double t_count = t[pc.start + static_cast<std::size_t>(pc.samples) - 1];
-      f.v_lines.push_back({t_count, "count " + number("%.0f", pc.samples), eval::Rgb{214, 39, 40}});
+      f.v_lines.push_back({t_count, "count " + formatNumber("%.0f", pc.samples), eval::Rgb{214, 39, 40}});
     }
     f.title = "Convergence of |h^| to |h_wv| after calibration starts (the paper's fig. 8)";
     f.x_label = "time (s)";

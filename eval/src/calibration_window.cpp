@@ -1,8 +1,8 @@
+#include "imubench/core/format.hpp"
 #include "imubench/eval/calibration_window.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <sstream>
 
 namespace imubench::eval {
@@ -11,12 +11,6 @@ namespace {
 constexpr Phase kAllPhases[] = {Phase::kRest,  Phase::kHandheld,  Phase::kPlace,
                                 Phase::kDeskRotation, Phase::kPause, Phase::kTurntable,
                                 Phase::kFreeAcceleration, Phase::kTilt, Phase::kFigure8};
-
-std::string fixed1(double x) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.1f", x);
-  return buf;
-}
 
 }  // namespace
 
@@ -98,7 +92,7 @@ std::string calibrationWindowText(const CalibrationWindowParams& params) {
       return text;
     }
     case CalibrationWindowParams::Window::kTimeRange:
-      return "t = " + fixed1(params.start_s) + " to " + fixed1(params.end_s) + " s";
+      return "t = " + formatNumber("%.1f", params.start_s) + " to " + formatNumber("%.1f", params.end_s) + " s";
   }
   return "";
 }

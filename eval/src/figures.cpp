@@ -1,9 +1,9 @@
+#include "imubench/core/format.hpp"
 #include "imubench/eval/figures.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 
 #include "imubench/core/params.hpp"
@@ -33,12 +33,6 @@ std::vector<double> breakAtWraps(const std::vector<double>& angle_deg, std::vect
   return y;
 }
 
-std::string formatted(const char* fmt, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, v);
-  return buf;
-}
-
 }  // namespace
 
 bool plotHeadingDeviation(const std::string& path, std::span<const std::string> names,
@@ -54,8 +48,8 @@ bool plotHeadingDeviation(const std::string& path, std::span<const std::string> 
     const StopDeviation& d = deviations[i];
     Series s;
     s.style = SeriesStyle::kLineAndMarkers;
-    s.name = d.valid ? names[i] + "  final " + formatted("%+.2f", d.final_deviation_deg) + " deg, " +
-                           formatted("%+.3f", d.drift_rate_deg_per_min) + " deg/min"
+    s.name = d.valid ? names[i] + "  final " + formatNumber("%+.2f", d.final_deviation_deg) + " deg, " +
+                           formatNumber("%+.3f", d.drift_rate_deg_per_min) + " deg/min"
                      : names[i] + "  (no valid stops)";
     for (const Stop& stop : d.stops) {
       s.x.push_back(stop.midTimeS() / 60.0);

@@ -1,10 +1,10 @@
+#include "imubench/core/format.hpp"
 #include "imubench/sim/sensor_model.hpp"
 
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -16,11 +16,7 @@
 namespace imubench::sim {
 namespace {
 
-std::string num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
+std::string num(double x) { return formatNumber("%.6g", x); }
 
 std::string matrixText(const Eigen::Matrix3d& m) {
   std::string s = "[";

@@ -1,17 +1,13 @@
+#include "imubench/core/format.hpp"
 #include "imubench/sim/sensor_timing.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 namespace imubench::sim {
 namespace {
 
-std::string num(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", x);
-  return buf;
-}
+std::string num(double x) { return formatNumber("%.6g", x); }
 
 /// Tolerance (in mag periods) for a latch instant that lands on a sample time up to rounding.
 constexpr double kLatchTolerance = 1e-6;

@@ -105,18 +105,23 @@ inline CliResult cli(const std::vector<std::string>& args) {
 }
 
 /// A number of metrics.json: estimators.<estimator>.<key> (NaN for null).
-inline double metric(const std::string& json, const std::string& estimator, const std::string& key) {
-  const auto block = json.find("\"" + estimator + "\": {", json.find("\"estimators\""));
-  EXPECT_NE(block, std::string::npos) << estimator;
-  const auto at = json.find("\"" + key + "\": ", block);
+/// The number after "key": at or after position from of json (null reads as NaN).
+inline double numberAfter(const std::string& json, std::size_t from, const std::string& key) {
+  const auto at = from == std::string::npos ? from : json.find("\"" + key + "\": ", from);
   EXPECT_NE(at, std::string::npos) << key;
-  if (block == std::string::npos || at == std::string::npos) return 0.0;
+  if (at == std::string::npos) return 0.0;
   const auto start = at + key.size() + 4;
   const std::string text = json.substr(start, json.find_first_of(",\n}", start) - start);
   if (text == "null") return std::nan("");
   double x = 0.0;
   EXPECT_TRUE(parseDouble(text, x)) << text;
   return x;
+}
+
+inline double metric(const std::string& json, const std::string& estimator, const std::string& key) {
+  const auto block = json.find("\"" + estimator + "\": {", json.find("\"estimators\""));
+  EXPECT_NE(block, std::string::npos) << estimator;
+  return numberAfter(json, block, key);
 }
 
 }  // namespace imubench::app::test

@@ -44,13 +44,7 @@ double windowMetric(const std::string& json, const std::string& estimator, int b
   const auto block = json.find("\"" + estimator + "\": {", json.find("\"estimators\""));
   const auto item = json.find("\"label_bit\": " + std::to_string(bit), block);
   EXPECT_NE(item, std::string::npos) << estimator << " window " << bit;
-  const auto at = json.find("\"" + key + "\": ", item);
-  const auto start = at + key.size() + 4;
-  const std::string text = json.substr(start, json.find_first_of(",\n}", start) - start);
-  if (text == "null") return std::nan("");
-  double x = 0.0;
-  EXPECT_TRUE(parseDouble(text, x)) << text;
-  return x;
+  return numberAfter(json, item, key);
 }
 
 /// Smoothstep weight of a window with a ramp (sim/mag_disturbance.hpp), written out again here.

@@ -1,3 +1,4 @@
+#include "imubench/core/format.hpp"
 #include "imubench/magfit/ellipsoid_fit.hpp"
 
 #include <ceres/ceres.h>
@@ -6,7 +7,6 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <vector>
 
 #include "imubench/magfit/algebraic_fit.hpp"
@@ -57,12 +57,6 @@ struct EllipsoidResidual {
  private:
   const Eigen::Vector3d m_uT_;
 };
-
-std::string formatNumber(const char* format, double x) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, x);
-  return buffer;
-}
 
 std::vector<Eigen::Vector3d> calibrated(std::span<const Eigen::Vector3d> m_B_uT, const Eigen::Matrix3d& A,
                                         const Eigen::Vector3d& b) {
