@@ -104,7 +104,6 @@ inline CliResult cli(const std::vector<std::string>& args) {
   return {code, out.str(), err.str()};
 }
 
-/// A number of metrics.json: estimators.<estimator>.<key> (NaN for null).
 /// The number after "key": at or after position from of json (null reads as NaN).
 inline double numberAfter(const std::string& json, std::size_t from, const std::string& key) {
   const auto at = from == std::string::npos ? from : json.find("\"" + key + "\": ", from);
@@ -118,6 +117,7 @@ inline double numberAfter(const std::string& json, std::size_t from, const std::
   return x;
 }
 
+/// A number of metrics.json: estimators.<estimator>.<key> (NaN for null).
 inline double metric(const std::string& json, const std::string& estimator, const std::string& key) {
   const auto block = json.find("\"" + estimator + "\": {", json.find("\"estimators\""));
   EXPECT_NE(block, std::string::npos) << estimator;
