@@ -6,6 +6,8 @@
 #include <optional>
 #include <sstream>
 
+#include "imubench/sim/splitmix64.hpp"
+
 namespace imubench::sim {
 namespace {
 
@@ -44,17 +46,11 @@ double durationOf(const BasicPhase& spec) {
   return std::visit([](const auto& p) { return p.duration_s; }, spec);
 }
 
-// splitmix64 (Steele, Lea, Flood 2014): a fixed, portable generator, so a seed gives the same
-// shake with every compiler.
+// a splitmix64 stream (splitmix64.hpp), so a seed gives the same shake with every compiler
 class SplitMix64 {
  public:
   explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31);
-  }
+  std::uint64_t next() { return splitmix64(state_); }
   /// uniform in [0, 1) from the top 53 bits
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
 

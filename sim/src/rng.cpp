@@ -7,21 +7,7 @@ namespace {
 
 constexpr std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 
-/// splitmix64's output function: a bijective 64-bit mix with full avalanche.
-constexpr std::uint64_t mix64(std::uint64_t z) {
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
-constexpr std::uint64_t kGoldenGamma = 0x9e3779b97f4a7c15ULL;
-
 }  // namespace
-
-std::uint64_t splitmix64(std::uint64_t& state) {
-  state += kGoldenGamma;
-  return mix64(state);
-}
 
 std::uint64_t deriveSeed(std::uint64_t scenario_seed, std::uint64_t channel_id) {
   // mixing the channel before combining keeps (seed, channel) and (seed', channel') with

@@ -14,10 +14,9 @@
 #include <array>
 #include <cstdint>
 
-namespace imubench::sim {
+#include "imubench/sim/splitmix64.hpp"
 
-/// One step of splitmix64: advances state by the golden gamma and returns the mixed value.
-std::uint64_t splitmix64(std::uint64_t& state);
+namespace imubench::sim {
 
 /// Seed of one random stream, from the scenario seed and the stream's channel id. Distinct
 /// channels give unrelated streams, so adding or re-parameterising one never shifts another.
