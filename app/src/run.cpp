@@ -289,9 +289,12 @@ RunResult runScenario(const Scenario& scenario, const RunOptions& options, std::
   sim::SensorTruth sensor_truth;
   const ImuStream imu = sim::measure(truth, scenario.sensor, scenario.seed, &sensor_truth);
   // dropped samples are absent from imu: from here on the truth is that of the kept samples
+  const std::size_t samples_simulated = truth.size();
   if (sensor_truth.truth_index.size() != truth.size()) truth = sim::keptTruth(truth, sensor_truth);
   stages.push_back({"measure", secondsSince(t0)});
-  progress << "  measure: " << fixed(stages.back().wall_s, 2) << " s\n";
+  progress << "  measure: " << fixed(stages.back().wall_s, 2) << " s"
+           << (imu.size() < samples_simulated ? ", " + std::to_string(samples_simulated - imu.size()) + " samples dropped" : "")
+           << "\n";
 
   // the fit first: the *_ellipsoid estimators read the magnetometer through it
   t0 = Clock::now();
@@ -331,8 +334,14 @@ RunResult runScenario(const Scenario& scenario, const RunOptions& options, std::
     addRunFigures(scenario, truth, sensor_truth, results, ellipsoid, figures);
     addCalibrationFigures(scenario, truth, imu, results, ellipsoid, figures);
   }
-  const RunRecord record{scenario, truth.back().t_s - truth.front().t_s, sim::totalTurns(scenario.motion, scenario.seed), results,
-                         plots, ellipsoid};
+  const RunRecord record{scenario,
+                         truth.back().t_s - truth.front().t_s,
+                         sim::totalTurns(scenario.motion, scenario.seed),
+                         samples_simulated,
+                         samples_simulated - imu.size(),
+                         results,
+                         plots,
+                         ellipsoid};
   jobs.emplace_back([&] { writeText(dir / "resolved.yaml", resolvedYaml(scenario)); });
   jobs.emplace_back([&] { writeText(dir / "metrics.json", metricsJson(record)); });
   jobs.emplace_back([&] { writeText(dir / "summary.md", summaryMarkdown(record)); });

@@ -170,6 +170,8 @@ std::string metricsJson(const RunRecord& run) {
   json.key("software_version").string(softwareVersion());
   json.key("duration_s").number(run.duration_s);
   json.key("turns").integer(run.turns);
+  json.key("samples_simulated").integer(static_cast<std::int64_t>(run.samples_simulated));
+  json.key("samples_dropped").integer(static_cast<std::int64_t>(run.samples_dropped));
   json.key("estimators").beginObject();
   for (const auto& e : run.estimators) {
     json.key(e.spec.name).beginObject();
@@ -210,6 +212,10 @@ std::string summaryMarkdown(const RunRecord& run) {
   std::string md = "# " + s.name + " (seed " + std::to_string(s.seed) + ")\n\n";
   if (!s.description.empty()) md += s.description + "\n\n";
   md += "Software " + std::string(softwareVersion()) + ". Configuration: `resolved.yaml`; figures: `metrics.json`.\n\n";
+  if (run.samples_dropped > 0) {
+    md += std::to_string(run.samples_dropped) + " of " + std::to_string(run.samples_simulated) +
+          " samples were dropped (sensor.timing.drop_probability); every figure is over the kept ones.\n\n";
+  }
 
   md += "## Heading deviation at stops (like the paper's tables 2 and 3)\n\n";
   md += "Deviation of each stop's mean heading error from the reference segment (" + referenceText(s.evaluation) +

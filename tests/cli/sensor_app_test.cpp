@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <ostream>
 
 #include "imubench/app/csv.hpp"
@@ -121,6 +123,12 @@ TEST(SensorTimingRun, WithDroppedSamplesTruthCsvStaysAlignedWithImuCsv) {
   }
   EXPECT_GT(gaps, 50u);
   for (const double flag : truth.numbers("saturated")) EXPECT_EQ(flag, 0.0);
+  // the report counts what is missing
+  std::ifstream metrics(dir / "out" / "metrics.json");
+  const std::string json((std::istreambuf_iterator<char>(metrics)), std::istreambuf_iterator<char>());
+  EXPECT_NE(json.find("\"samples_simulated\": 2001,"), std::string::npos);
+  EXPECT_NE(json.find("\"samples_dropped\": " + std::to_string(2001 - imu.rows.size()) + ","), std::string::npos);
+  EXPECT_NE(r.out.find(std::to_string(2001 - imu.rows.size()) + " samples dropped"), std::string::npos) << r.out;
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // names) and summary.md (tables laid out like the paper's tables 2 and 3, the paper's own rows
 // beside ours, an RMSE table, links to the PNGs).
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,8 @@ struct RunRecord {
   const Scenario& scenario;                     ///< seed = the seed used
   double duration_s;                            ///< length of the run (s)
   int turns;                                    ///< desk-rotation turns
+  std::size_t samples_simulated;                ///< truth samples at the sample rate
+  std::size_t samples_dropped;                  ///< of those, absent from the sensor stream (sensor.timing)
   const std::vector<EstimatorResult>& estimators;
   std::vector<std::string> plots;               ///< PNG file names in the run folder
   const EllipsoidBaseline& ellipsoid;           ///< the ellipsoid-fit baseline on the hand-held window
