@@ -3,7 +3,6 @@
 #include <cmath>
 #include <memory>
 #include <string>
-#include <variant>
 
 #include "imubench/eval/disturbance_metrics.hpp"
 #include "imubench/eval/figures.hpp"
@@ -80,8 +79,7 @@ eval::Figure disturbanceFigure(const std::vector<EstimatorResult>& results, cons
     for (std::size_t k = 0; k < y.size(); ++k) {
       if ((truth[k].disturbance >> i) & 1u) y[k] = static_cast<double>(i + 1);
     }
-    const std::string type = std::visit([](const auto& d) { return std::string(d.kType); }, disturbances[i]);
-    eval::Series bar = lineSeries(std::to_string(i + 1) + ": " + type, t, std::move(y));
+    eval::Series bar = lineSeries(std::to_string(i + 1) + ": " + sim::typeName(disturbances[i]), t, std::move(y));
     bar.line_width_px = 6;
     windows.series.push_back(std::move(bar));
   }

@@ -105,10 +105,6 @@ void writeEllipsoid(JsonWriter& json, const EllipsoidBaseline& e, const eval::Ca
   json.endObject();
 }
 
-std::string disturbanceType(const sim::MagDisturbance& d) {
-  return std::visit([](const auto& x) { return std::string(x.kType); }, d);
-}
-
 /// Per labelled window (eval/disturbance_metrics.hpp); the xi_m figures only for estimators with xi_m.
 void writeDisturbances(JsonWriter& json, const eval::DisturbanceScore& score,
                        const std::vector<sim::MagDisturbance>& list) {
@@ -117,7 +113,7 @@ void writeDisturbances(JsonWriter& json, const eval::DisturbanceScore& score,
     const eval::DisturbanceWindowScore& w = score.windows[i];
     json.beginObject();
     json.key("label_bit").integer(static_cast<std::int64_t>(i));
-    json.key("type").string(i < list.size() ? disturbanceType(list[i]) : "");
+    json.key("type").string(i < list.size() ? sim::typeName(list[i]) : "");
     json.key("start_s").number(w.window.start_s);
     json.key("end_s").number(w.window.end_s);
     json.key("samples").integer(static_cast<std::int64_t>(w.samples));
@@ -279,7 +275,7 @@ std::string summaryMarkdown(const RunRecord& run) {
       for (std::size_t i = 0; i < e.disturbances->windows.size(); ++i) {
         const eval::DisturbanceWindowScore& w = e.disturbances->windows[i];
         const bool xi = e.disturbances->has_xi_m;
-        md += "| `" + e.spec.name + "` | " + std::to_string(i + 1) + ": " + disturbanceType(s.disturbances[i]) +
+        md += "| `" + e.spec.name + "` | " + std::to_string(i + 1) + ": " + sim::typeName(s.disturbances[i]) +
               ", " + fixed(w.window.start_s, 0) + "-" + fixed(w.window.end_s, 0) + " s | " +
               fixed(w.heading_rmse_deg, 2) + "° | " + fixed(w.heading_max_deg, 2) + "° | " +
               fixed(w.heading_rmse_before_deg, 2) + "° | " + fixed(w.recovery_heading_rmse_deg, 2) + "° | " +

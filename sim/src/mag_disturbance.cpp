@@ -44,6 +44,10 @@ const DisturbanceWindow& window(const MagDisturbance& d) {
   return std::visit([](const auto& x) -> const DisturbanceWindow& { return x; }, d);
 }
 
+const char* typeName(const MagDisturbance& d) {
+  return std::visit([](const auto& x) -> const char* { return x.kType; }, d);
+}
+
 Eigen::Vector3d dipoleField_uT(const Eigen::Vector3d& r_m, const Eigen::Vector3d& moment_Am2) {
   const double r2 = r_m.squaredNorm();
   const double r3 = r2 * std::sqrt(r2);

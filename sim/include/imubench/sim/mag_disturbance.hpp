@@ -137,6 +137,9 @@ using MagDisturbance = std::variant<DipoleDisturbance, OffsetDisturbance, Magnit
 /// The window of any disturbance.
 const DisturbanceWindow& window(const MagDisturbance& d);
 
+/// Its `type` key, e.g. "dipole".
+const char* typeName(const MagDisturbance& d);
+
 /// Field of a point dipole of moment mu (A m^2) at offset r_m (m) from it, in uT, in the frame of
 /// r and mu. r must be nonzero.
 Eigen::Vector3d dipoleField_uT(const Eigen::Vector3d& r_m, const Eigen::Vector3d& moment_Am2);
