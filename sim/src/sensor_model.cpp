@@ -76,60 +76,76 @@ void addBiasInstability(std::vector<Eigen::Vector3d>& bias, const Eigen::Vector3
   for (std::size_t k = 0; k < bias.size(); ++k) bias[k] += g[k];
 }
 
-void measureGyro(const TruthStream& truth, const GyroParams& p, const Temperature& temp,
-                 std::uint64_t seed, double dt_s, ImuStream& out, std::vector<std::uint8_t>& saturated,
-                 SensorTruth* sensor_truth) {
-  Rng noise(deriveSeed(seed, Channel::kGyroNoise));
-  Rng walk(deriveSeed(seed, Channel::kGyroBiasWalk));
-  Rng turn_on(deriveSeed(seed, Channel::kGyroTurnOn));
-  Rng instability(deriveSeed(seed, Channel::kGyroBiasInstability));
-  const Eigen::Vector3d b_0 = drawConstantBias(p.turn_on_bias, p.turn_on_bias_sigma, turn_on);
-  std::vector<Eigen::Vector3d> b_g = biasRandomWalk(
-      b_0, Eigen::Vector3d::Constant(p.bias_random_walk), dt_s, truth.size(), walk);
-  addBiasInstability(b_g, p.bias_instability, p.bias_correlation_time, dt_s, instability);
-  addTemperatureBias(b_g, p.bias_temp_coeff, temp.T_degC, temp.reference_degC);
+/// The random streams of one inertial sensor.
+struct InertialChannels {
+  Channel noise, walk, turn_on, instability;
+};
+
+/// The turn-on bias and the total bias series a sensor used.
+struct InertialBias {
+  Eigen::Vector3d b_0;
+  std::vector<Eigen::Vector3d> series;
+};
+
+/// The gyro's and the accelerometer's common model, y_k = D((I + M_k) x_k + b_k + n_k), with
+/// x_k = truth[k].*input written to out[k].*reading. P is GyroParams or AccelParams; the three
+/// terms they name differently (turn-on bias, its sigma, the per-axis walk) are passed in.
+template <class P>
+InertialBias measureInertial(const TruthStream& truth, Eigen::Vector3d TruthSample::*input,
+                             Eigen::Vector3d ImuSample::*reading, std::uint8_t saturated_flag, const P& p,
+                             const Eigen::Vector3d& fixed_bias, double bias_sigma,
+                             const Eigen::Vector3d& bias_random_walk, const InertialChannels& channels,
+                             const Temperature& temp, std::uint64_t seed, double dt_s, ImuStream& out,
+                             std::vector<std::uint8_t>& saturated) {
+  Rng noise(deriveSeed(seed, channels.noise));
+  Rng walk(deriveSeed(seed, channels.walk));
+  Rng turn_on(deriveSeed(seed, channels.turn_on));
+  Rng instability(deriveSeed(seed, channels.instability));
+  InertialBias bias{drawConstantBias(fixed_bias, bias_sigma, turn_on), {}};
+  // without a walk the bias is exactly the constant b_0 (not b_0 + 0 * r, which can flip a -0)
+  bias.series = isAllZero(bias_random_walk) ? std::vector<Eigen::Vector3d>(truth.size(), bias.b_0)
+                                            : biasRandomWalk(bias.b_0, bias_random_walk, dt_s, truth.size(), walk);
+  addBiasInstability(bias.series, p.bias_instability, p.bias_correlation_time, dt_s, instability);
+  addTemperatureBias(bias.series, p.bias_temp_coeff, temp.T_degC, temp.reference_degC);
   const double sigma = whiteNoiseSigma(p.noise_density, dt_s);
   for (std::size_t k = 0; k < truth.size(); ++k) {
     const Eigen::Matrix3d M_k = scaleMisalignmentAt(p.scale_misalignment, p.scale_temp_coeff,
                                                     temp.T_degC[k], temp.reference_degC);
-    Eigen::Vector3d y = applyScaleMisalignment(M_k, truth[k].omega_B) + b_g[k] + sigma * gaussian3(noise);
-    if (digitise(y, p.lsb, p.range)) saturated[k] |= kSaturatedGyro;
-    out[k].gyr_B = y;
+    Eigen::Vector3d y = applyScaleMisalignment(M_k, truth[k].*input) + bias.series[k] + sigma * gaussian3(noise);
+    if (digitise(y, p.lsb, p.range)) saturated[k] |= saturated_flag;
+    out[k].*reading = y;
   }
+  return bias;
+}
+
+void measureGyro(const TruthStream& truth, const GyroParams& p, const Temperature& temp,
+                 std::uint64_t seed, double dt_s, ImuStream& out, std::vector<std::uint8_t>& saturated,
+                 SensorTruth* sensor_truth) {
+  const InertialChannels channels{Channel::kGyroNoise, Channel::kGyroBiasWalk, Channel::kGyroTurnOn,
+                                  Channel::kGyroBiasInstability};
+  InertialBias bias = measureInertial(truth, &TruthSample::omega_B, &ImuSample::gyr_B, kSaturatedGyro, p,
+                                      p.turn_on_bias, p.turn_on_bias_sigma,
+                                      Eigen::Vector3d::Constant(p.bias_random_walk), channels, temp, seed, dt_s,
+                                      out, saturated);
   if (sensor_truth) {
-    sensor_truth->gyro_turn_on_bias_B = b_0;
+    sensor_truth->gyro_turn_on_bias_B = bias.b_0;
     sensor_truth->gyro_scale_misalignment = p.scale_misalignment;
-    sensor_truth->gyro_bias_B = std::move(b_g);
+    sensor_truth->gyro_bias_B = std::move(bias.series);
   }
 }
 
 void measureAccel(const TruthStream& truth, const AccelParams& p, const Temperature& temp,
                   std::uint64_t seed, double dt_s, ImuStream& out, std::vector<std::uint8_t>& saturated,
                   SensorTruth* sensor_truth) {
-  Rng noise(deriveSeed(seed, Channel::kAccelNoise));
-  Rng turn_on(deriveSeed(seed, Channel::kAccelTurnOn));
-  Rng walk(deriveSeed(seed, Channel::kAccelBiasWalk));
-  Rng instability(deriveSeed(seed, Channel::kAccelBiasInstability));
-  const Eigen::Vector3d b_a = drawConstantBias(p.bias, p.bias_sigma, turn_on);
-  // without a walk the bias is exactly the constant b_a (not b_a + 0 * r, which can flip a -0)
-  std::vector<Eigen::Vector3d> b =
-      isAllZero(p.bias_random_walk)
-          ? std::vector<Eigen::Vector3d>(truth.size(), b_a)
-          : biasRandomWalk(b_a, p.bias_random_walk, dt_s, truth.size(), walk);
-  addBiasInstability(b, p.bias_instability, p.bias_correlation_time, dt_s, instability);
-  addTemperatureBias(b, p.bias_temp_coeff, temp.T_degC, temp.reference_degC);
-  const double sigma = whiteNoiseSigma(p.noise_density, dt_s);
-  for (std::size_t k = 0; k < truth.size(); ++k) {
-    const Eigen::Matrix3d M_k = scaleMisalignmentAt(p.scale_misalignment, p.scale_temp_coeff,
-                                                    temp.T_degC[k], temp.reference_degC);
-    Eigen::Vector3d y = applyScaleMisalignment(M_k, truth[k].f_B) + b[k] + sigma * gaussian3(noise);
-    if (digitise(y, p.lsb, p.range)) saturated[k] |= kSaturatedAccel;
-    out[k].acc_B = y;
-  }
+  const InertialChannels channels{Channel::kAccelNoise, Channel::kAccelBiasWalk, Channel::kAccelTurnOn,
+                                  Channel::kAccelBiasInstability};
+  InertialBias bias = measureInertial(truth, &TruthSample::f_B, &ImuSample::acc_B, kSaturatedAccel, p, p.bias,
+                                      p.bias_sigma, p.bias_random_walk, channels, temp, seed, dt_s, out,
+                                      saturated);
   if (sensor_truth) {
-    sensor_truth->accel_bias_B = b_a;
+    sensor_truth->accel_bias_B = bias.b_0;
     sensor_truth->accel_scale_misalignment = p.scale_misalignment;
-    sensor_truth->accel_bias_series_B = std::move(b);
+    sensor_truth->accel_bias_series_B = std::move(bias.series);
   }
 }
 
