@@ -18,12 +18,10 @@ vary:
   # 10 deg, which an ellipsoid fit cannot see
   - {path: sensor.mag.soft_iron, soft_iron: {symmetric: 0.08, rotation_deg: [0, 10]}}
   - {path: sensor.mag.misalignment_deg, normal: {mean: 0, sigma: 1}}
-  # the location: the filters are told the local declination, as the scenario does
+  # the location: the filters follow it (declination, field magnitude), as in the scenario
   - {path: environment.field_magnitude_uT, uniform: [25, 65]}
   - {path: environment.inclination_deg, uniform: [-70, 70]}
-  - path: environment.declination_deg
-    uniform: [-20, 20]
-    also: ["estimators[paper].params.fusion.declination_deg", "estimators[mahony9_ellipsoid].params.declination_deg"]
+  - {path: environment.declination_deg, uniform: [-20, 20]}
   # the handling: the calibration shake's random rotation and the pause between turns (24
   # handlings in all, each simulated once); the pause stays >= 6.5 s, so the reference range
   # 33.5-39 s of the scenario stays inside the first stop

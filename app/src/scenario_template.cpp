@@ -64,6 +64,46 @@ YAML::Node nodeAt(YAML::Node root, const std::string& index_path) {
   return resolved ? resolved->node : YAML::Node();
 }
 
+/// True if `key` (an index path) holds a value the overrides or the base's own file set, rather
+/// than one the base derived from its environment: an override sets it when its path is the key,
+/// or an ancestor whose new value holds the key (a later override decides over an earlier one).
+bool keySet(std::string_view key, bool set_in_base, std::span<const Override> overrides) {
+  std::string error;
+  const auto key_path = parseTreePath(key, &error);
+  bool set = set_in_base;
+  for (const Override& o : overrides) {
+    if (!pathWithin(key, o.index_path)) continue;
+    const auto o_path = parseTreePath(o.index_path, &error);
+    if (!key_path || !o_path) continue;
+    TreePath below;
+    below.steps.assign(key_path->steps.begin() + static_cast<std::ptrdiff_t>(o_path->steps.size()),
+                       key_path->steps.end());
+    set = below.steps.empty() || resolveTreePath(o.value, below, &error).has_value();
+  }
+  return set;
+}
+
+/// The rule of a scenario file for a derived one: its estimators' environment parameters follow
+/// the derived environment (a draw's declination, field, gravity) unless the base's file or an
+/// override set them. The base's resolved YAML states every value, so the parser took them all
+/// as set.
+void followEnvironment(Scenario& derived, const Scenario& base, std::span<const Override> overrides) {
+  for (std::size_t i = 0; i < derived.estimators.size(); ++i) {
+    EstimatorSpec& spec = derived.estimators[i];
+    const EstimatorSpec* before =
+        i < base.estimators.size() && base.estimators[i].name == spec.name ? &base.estimators[i] : nullptr;
+    std::vector<std::string> set;
+    for (const EnvironmentParam& p : spec.environmentParams()) {
+      const bool set_in_base = before != nullptr && std::find(before->environment_keys_set.begin(),
+                                                              before->environment_keys_set.end(),
+                                                              p.key) != before->environment_keys_set.end();
+      if (keySet("estimators" + indexSuffix(i) + ".params." + p.key, set_in_base, overrides)) set.push_back(p.key);
+    }
+    spec.environment_keys_set = std::move(set);
+    spec.applyEnvironment(derived.environment.known());
+  }
+}
+
 }  // namespace
 
 YAML::Node yamlValue(const std::string& text) { return YAML::Load(text); }
@@ -90,7 +130,9 @@ Scenario ScenarioTemplate::instantiate(std::span<const Override> overrides, cons
     at = o.value;  // assigns in place: `at` refers into the tree
   }
   try {
-    return parseScenario(tree, std::string(kDerived));
+    Scenario derived = parseScenario(tree, std::string(kDerived));
+    followEnvironment(derived, base_, overrides);
+    return derived;
   } catch (const InputError& e) {
     if (overrides.empty()) throw;
     std::vector<std::string> messages;

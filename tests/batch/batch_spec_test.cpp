@@ -197,6 +197,52 @@ TEST(MonteCarloSpec, AlsoSetsTheDrawnValueInTheOtherKeys) {
   EXPECT_TRUE(anyContains(e, {"vary[5].also = []: expected a list of keys that get the same value"})) << joined(e);
 }
 
+/// The value (SI) of an estimator's environment parameter by its key, e.g. "fusion.declination_deg".
+double environmentParam(const EstimatorSpec& spec, const std::string& key) {
+  for (const EnvironmentParam& p : spec.environmentParams()) {
+    if (p.key == key) return p.value;
+  }
+  ADD_FAILURE() << "no environment parameter " << key << " in " << spec.name;
+  return NAN;
+}
+
+TEST(MonteCarloSpec, EstimatorsFollowADrawnEnvironmentUnlessSet) {
+  // paper leaves its declination and field magnitude to the environment, madgwick9_raw sets its
+  // declination (-7) in the base's file, and the spec sets paper's gravity itself
+  const std::string base = test::replaced(kShortScenario, "{name: paper, type: paper, params: {fusion: {declination_deg: -7}}}",
+                                          "{name: paper, type: paper}");
+  const auto read = [&](const std::filesystem::path& path) -> std::optional<std::string> {
+    if (path.filename() == "base.yaml") return base;
+    return std::nullopt;
+  };
+  const std::string item = "  - {path: \"estimators[paper].params.fusion.lambda_m_per_uT\", uniform: [0.05, 0.2]}\n";
+  const std::string text = test::replaced(
+      test::replaced(kMc, "estimators: [paper, mahony6]", "estimators: [paper, madgwick9_raw]"), item,
+      "  - {path: environment.declination_deg, uniform: [-20, 20]}\n"
+      "  - {path: environment.field_magnitude_uT, uniform: [25, 65]}\n"
+      "  - {path: environment.gravity_mps2, uniform: [9.78, 9.83]}\n"
+      "  - {path: \"estimators[paper].params.fusion.gravity_mps2\", choice: [9.7]}\n");
+  const MonteCarloSpec spec = parseMonteCarloSpec(
+      test::replaced(text, "  - p95(abs(paper.final_heading_deviation_deg)) < 10\n  - mean(paper.heading_rmse_deg) < 2 * mean(mahony6.heading_rmse_deg)\n", "  - max(paper.heading_rmse_deg) < 90\n"),
+      "mc.yaml", read);
+  for (const Draw& d : makeDraws(spec, 0, spec.draws)) {
+    const sim::Environment& env = d.scenario.environment;
+    const EstimatorSpec& paper = d.scenario.estimators[0];
+    const EstimatorSpec& madgwick = d.scenario.estimators[1];
+    EXPECT_NE(env.declination, -7.0 * kDegToRad);
+    EXPECT_EQ(environmentParam(paper, "fusion.declination_deg"), env.declination);
+    EXPECT_EQ(environmentParam(paper, "fusion.field_norm_uT"), env.field_magnitude_uT);
+    EXPECT_EQ(environmentParam(paper, "mag_ekf.reference_field_uT"), env.field_magnitude_uT);
+    EXPECT_EQ(environmentParam(paper, "bias_tracker.gravity_mps2"), env.gravity_mps2);
+    EXPECT_EQ(environmentParam(paper, "fusion.gravity_mps2"), 9.7) << "the spec set it";
+    EXPECT_DOUBLE_EQ(environmentParam(madgwick, "declination_deg"), -7.0 * kDegToRad) << "the base's file set it";
+    // resolved.yaml (what --draw K writes) says which follow the draw's environment
+    const std::string yaml = resolvedYaml(d.scenario);
+    EXPECT_NE(yaml.find("; = environment.declination_deg"), std::string::npos) << yaml;
+    EXPECT_NE(yaml.find("; set, environment.declination_deg = "), std::string::npos) << yaml;
+  }
+}
+
 TEST(MonteCarloSpec, DrawsOutsideAKeysRangeFailBeforeAnythingRuns) {
   // a soft iron drawn near zero is singular in every draw
   const std::string soft_iron = "  - {path: sensor.mag.soft_iron, soft_iron: {symmetric: 0.05, rotation_deg: [2, 8]}}\n";
