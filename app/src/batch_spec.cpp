@@ -79,12 +79,8 @@ std::optional<std::string> readFileFromDisk(const std::filesystem::path& path) {
 }
 
 YAML::Node loadSpecYaml(const std::string& text, const std::string& file, const char* what) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw InputError(locate(file, e.mark) + "malformed YAML: " + e.msg);
-  }
+  // the scenario reader's loader: one document, no quote left open, nothing yaml-cpp would loop on
+  const YAML::Node root = loadYaml(text, file);
   if (!root.IsMap()) throw InputError(locate(file, root.Mark()) + what + " must be a YAML map (name:, scenario:, ...)");
   return root;
 }

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <utility>
 
+#include <yaml-cpp/eventhandler.h>
+
 #include "imubench/app/errors.hpp"
 #include "imubench/app/format.hpp"
 
@@ -96,11 +98,61 @@ void findUnterminatedQuote(const YAML::Node& node, const std::string& text, cons
   }
 }
 
+/// Follows the documents of a text through yaml-cpp's event parser, for their start marks only.
+/// yaml-cpp 0.7 (Debian 12) can start a document on a token that its document parser neither takes
+/// nor refuses: a ',' outside [ ] and { } where a document's value would begin ("[1],", "{a: 1}, {b: 2}",
+/// "--- ,", "'x',y", a lone ","). It leaves the token unread, starts the next document on it again,
+/// and LoadAll() loops forever, adding an empty document each time (jbeder/yaml-cpp#1040; 0.8 stops
+/// with the same check: a document that reads nothing ends the stream).
+class DocumentStarts final : public YAML::EventHandler {
+ public:
+  /// Where the current document starts, and whether it starts where the previous one did.
+  YAML::Mark start;
+  bool stuck = false;
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    stuck = documents_ > 0 && mark.pos == start.pos;
+    start = mark;
+    ++documents_;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+ private:
+  std::size_t documents_ = 0;
+};
+
+/// InputError at the first token that yaml-cpp's parser would stop on without reading it (see
+/// DocumentStarts); lets a YAML::Exception of a malformed text through.
+void refuseUnreadToken(const std::string& text, const std::string& file) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentStarts starts;
+  while (parser.HandleNextDocument(starts)) {
+    if (!starts.stuck) continue;
+    const auto pos = static_cast<std::size_t>(starts.start.pos);
+    if (pos < text.size() && text[pos] == ',') {
+      throw InputError(locate(file, starts.start) +
+                       "malformed YAML: a ',' outside [ ] and { } (a comma separates the items of a [ ] list or "
+                       "a { } map, and nothing else)");
+    }
+    throw InputError(locate(file, starts.start) + "malformed YAML: cannot read on from here: " +
+                     printable(text.substr(std::min(pos, text.size()))));
+  }
+}
+
 }  // namespace
 
 YAML::Node loadYaml(const std::string& text, const std::string& file) {
   std::vector<YAML::Node> documents;
   try {
+    refuseUnreadToken(text, file);  // before LoadAll(), which would never return
     documents = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     throw InputError(locate(file, e.mark) + "malformed YAML: " + printable(e.msg));

@@ -4,10 +4,18 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <future>
+#include <memory>
+#include <thread>
 
 #include "imubench/app/errors.hpp"
 #include "imubench/app/replay_config.hpp"
 #include "imubench/app/scenario.hpp"
+#include "imubench/app/batch_spec.hpp"
+#include "imubench/app/yaml_reader.hpp"
 #include "test_support.hpp"
 
 namespace imubench::app::test {
@@ -125,6 +133,72 @@ TEST_F(BadInput, AtMostFiftyErrorsArePrinted) {
   EXPECT_EQ(err.find("motion[50].type = jump"), std::string::npos);
   EXPECT_NE(err.find("... 30 more not shown\nimubench: 80 errors; nothing was run"), std::string::npos)
       << err.substr(err.size() - std::min<std::size_t>(err.size(), 300));
+}
+
+/// loadYaml()'s message for text, or "(accepted)"; a loader that does not return within 20 s ends the
+/// test binary (yaml-cpp 0.7 loops forever on these inputs, filling memory, so the test cannot wait).
+std::string loadMessage(const std::string& text) {
+  auto result = std::make_shared<std::promise<std::string>>();
+  std::future<std::string> message = result->get_future();
+  std::thread([text, result] {
+    try {
+      loadYaml(text, "f.yaml");
+      result->set_value("(accepted)");
+    } catch (const InputError& e) {
+      result->set_value(e.what());
+    }
+  }).detach();
+  if (message.wait_for(std::chrono::seconds(20)) != std::future_status::ready) {
+    std::fprintf(stderr, "loadYaml() did not return for \"%s\": the guard against yaml-cpp's loop is gone\n", text.c_str());
+    std::_Exit(1);
+  }
+  return message.get();
+}
+
+TEST(YamlLoader, ACommaOutsideBracketsIsRefusedAtItsPlace) {
+  // a ',' where a document's value would begin: after a flow collection or a quoted scalar at the top, or with
+  // nothing before it; yaml-cpp 0.7's LoadAll() never returns on any of them
+  const std::string comma = "malformed YAML: a ',' outside [ ] and { }";
+  const std::pair<const char*, const char*> cases[] = {
+      {"[1],", "f.yaml:1:4: "},          {"[1] ,", "f.yaml:1:5: "},      {"[], x", "f.yaml:1:3: "},
+      {"{a: 1}, {b: 2}", "f.yaml:1:7: "}, {"\"x\",", "f.yaml:1:4: "},    {"'x',y", "f.yaml:1:4: "},
+      {",", "f.yaml:1:1: "},             {"# note\n,", "f.yaml:2:1: "}, {"--- ,", "f.yaml:1:5: "},
+      {"&a ,", "f.yaml:1:4: "},          {"!!str ,", "f.yaml:1:7: "},    {"a: 1\n---\n[1],\n", "f.yaml:3:4: "},
+      {"[1]\n,", "f.yaml:2:1: "},        {"[1],,", "f.yaml:1:4: "},
+  };
+  for (const auto& [text, where] : cases) {
+    const std::string err = loadMessage(text);
+    EXPECT_EQ(err.find(std::string(where) + comma), 0u) << text << " -> " << err;
+  }
+  // a comma inside a plain scalar, a flow collection or a block value is YAML as before
+  EXPECT_EQ(loadMessage("x, y"), "(accepted)");
+  EXPECT_EQ(loadMessage("a: [1, 2]\nb: {c: 1, d: 2}\ne: 3, 4\n"), "(accepted)");
+  EXPECT_EQ(loadMessage("- [1, 2]\n- x,\n"), "(accepted)");
+  // inside a block collection yaml-cpp refuses the comma itself
+  EXPECT_EQ(loadMessage("a: [1],\n").find("f.yaml:1:7: malformed YAML: end of map not found"), 0u);
+}
+
+TEST_F(BadInput, ACommaAfterAFlowListIsAnInputError) {
+  // the whole scenario written as flow YAML, with a trailing comma: used to hang the run
+  const std::string err = runExpectingBadInput("{name: s, seed: 1},\n");
+  EXPECT_NE(err.find(file_ + ":1:19: malformed YAML: a ',' outside [ ] and { }"), std::string::npos) << err;
+}
+
+TEST(SpecMessages, SweepAndMonteCarloSpecsGetTheScenarioLoader) {
+  // a spec went through YAML::Load(), which took "[1]," as [1] and dropped a second document
+  const auto message = [](const std::string& text) {
+    try {
+      loadSpecYaml(text, "b.yaml", "a sweep spec");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_EQ(message("{name: b},\n").find("b.yaml:1:10: malformed YAML: a ',' outside [ ] and { }"), 0u)
+      << message("{name: b},\n");
+  EXPECT_EQ(message("name: b\n---\nname: c\n").find("b.yaml:3:1: a second YAML document"), 0u)
+      << message("name: b\n---\nname: c\n");
+  EXPECT_EQ(message("name: b\n"), "(accepted)");
 }
 
 TEST(ReplayConfigMessages, AReplayConfigGetsTheScenarioReadersChecks) {

@@ -46,7 +46,7 @@ struct BatchBase {
 void readBatchBase(YamlReader& top, const std::string& spec_text, const std::string& spec_file,
                    const ReadFile& read, BatchBase& base, std::vector<std::string>& errors);
 
-/// Parses spec text as YAML (InputError "file:line:col: malformed YAML: ..." if it is not) and
+/// Parses spec text with loadYaml() (InputError "file:line:col: ..." if it is not one YAML document) and
 /// checks that it is a map.
 YAML::Node loadSpecYaml(const std::string& text, const std::string& file, const char* what);
 

@@ -20,8 +20,9 @@
 
 namespace imubench::app {
 
-/// The YAML document of text; InputError "file:line:col: ..." if it does not parse, holds a second
-/// document (after ---) or leaves a quoted value open to the end of the file.
+/// The YAML document of text; InputError "file:line:col: ..." if it does not parse (including what
+/// yaml-cpp 0.7 would loop forever on: a ',' outside [ ] and { }), holds a second document (after
+/// ---) or leaves a quoted value open to the end of the file.
 YAML::Node loadYaml(const std::string& text, const std::string& file);
 
 /// The whole text of a config file; InputError "path: cannot read the <what> file (does it
