@@ -30,7 +30,7 @@ namespace imubench::app {
 
 const char* const kMonteCarloUsage =
     "usage: imubench montecarlo SPEC.yaml [--out DIR] [--jobs N] [--shard K/N] [--resume] [--force]\n"
-    "                           [--keep-runs] [--no-plots] [--draw K]\n"
+    "                           [--keep-runs] [--no-plots] [--draw K] [--allow-large]\n"
     "\n"
     "Runs the spec's draws (each its own device, field, handling and noise, from the spec's seed\n"
     "and the draw's index alone) on all cores and writes draws.csv, stats.json, summary.md and the\n"
@@ -49,11 +49,13 @@ const char* const kMonteCarloUsage =
     "  --no-plots     skip the PNGs (of the batch and of the kept run folders)\n"
     "  --draw K       run only draw K (0-based) into its run folder (default results/<name>/draw_K):\n"
     "                 the same bytes as DIR/runs/draw_K of the batch\n"
-    "  -h, --help     this text\n";
+    "  --allow-large  run draws that imubench run would call large (each over 3e8 physics steps or\n"
+    "                 half of this machine's memory); every draw is checked as imubench run checks\n"
+    "                 its scenario, before any runs\n"    "  -h, --help     this text\n";
 
 const char* const kSweepUsage =
     "usage: imubench sweep SPEC.yaml [--out DIR] [--jobs N] [--shard K/N] [--resume] [--force]\n"
-    "                      [--keep-runs] [--no-plots]\n"
+    "                      [--keep-runs] [--no-plots] [--allow-large]\n"
     "\n"
     "Runs every point of the spec's axes with each of its seeds on all cores and writes points.csv,\n"
     "summary.md (the best point per objective and estimator) and PNGs (a band over the seeds for\n"
@@ -83,7 +85,10 @@ struct Flags {
   std::optional<unsigned> jobs;
   std::optional<std::pair<std::size_t, std::size_t>> shard;
   std::optional<std::size_t> draw;
-  bool resume = false, force = false, keep_runs = false, plots = true, help = false;
+  bool resume = false, force = false, keep_runs = false, plots = true, help = false, allow_large = false;
+
+  /// What each run is checked against, as `imubench run` checks its scenario.
+  RunLimits limits() const { return RunLimits::ofThisMachine(allow_large); }
 };
 
 template <class T>
@@ -129,6 +134,8 @@ Flags parseFlags(const std::vector<std::string>& args, bool batch, bool draw) {
       f.shard = {k, n};
     } else if (batch && a == "--resume") {
       f.resume = true;
+    } else if (batch && a == "--allow-large") {
+      f.allow_large = true;
     } else if (batch && a == "--keep-runs") {
       f.keep_runs = true;
     } else if (draw && a == "--draw") {
@@ -369,7 +376,7 @@ int runOneDraw(const MonteCarloSpec& spec, std::size_t k, const Flags& flags, st
     throw InputError("--draw " + std::to_string(k) + ": the batch has draws 0 to " + std::to_string(spec.draws - 1));
   }
   const ScenarioTemplate base(spec.base.scenario);
-  const Draw draw = makeDraw(spec, base, k);
+  const Draw draw = makeDraw(spec, base, k, flags.limits());
   const fs::path dir = flags.out ? fs::path(*flags.out) : fs::path("results") / spec.base.name / ("draw_" + std::to_string(k));
   std::error_code ec;
   if (fs::exists(dir, ec) && !flags.force) {
@@ -407,7 +414,7 @@ int montecarloCommand(const std::vector<std::string>& args, std::ostream& out, s
   job.manifest.run_columns = drawnColumns(spec);
   for (const auto& g : spec.gates) job.manifest.gates.push_back(g.gate.text);
   const ShardRange& shard = job.manifest.shard;
-  for (Draw& d : makeDraws(spec, shard.first, shard.last)) {
+  for (Draw& d : makeDraws(spec, shard.first, shard.last, flags.limits())) {
     job.indices.push_back(d.index);
     job.values.push_back(std::move(d.drawn));
     job.folder_names.push_back("draw_" + std::to_string(d.index));
@@ -439,7 +446,7 @@ int sweepCommand(const std::vector<std::string>& args, std::ostream& out, std::o
   job.manifest.seeds = spec.seeds.size();
   job.manifest.grid = spec.random_points == 0;
   const ShardRange& shard = job.manifest.shard;
-  for (SweepRun& run : makeSweepRuns(spec, points, shard.first, shard.last)) {
+  for (SweepRun& run : makeSweepRuns(spec, points, shard.first, shard.last, flags.limits())) {
     std::vector<std::pair<std::string, double>> values = {{"point", static_cast<double>(run.point)},
                                                           {"seed", static_cast<double>(run.seed)}};
     const SweepPoint& p = points[run.point];

@@ -119,7 +119,7 @@ std::vector<std::string> drawnColumns(const MonteCarloSpec& spec) {
   return columns;
 }
 
-Draw makeDraw(const MonteCarloSpec& spec, const ScenarioTemplate& base, std::size_t k) {
+Draw makeDraw(const MonteCarloSpec& spec, const ScenarioTemplate& base, std::size_t k, const RunLimits& limits) {
   Draw d;
   d.index = k;
   const std::uint64_t draw_seed = sim::deriveSeed(spec.seed, static_cast<std::uint64_t>(k));
@@ -133,11 +133,11 @@ Draw makeDraw(const MonteCarloSpec& spec, const ScenarioTemplate& base, std::siz
   }
   // last: a problem the validator finds belongs to a variation (a sensor seed is always valid)
   overrides.push_back({"sensor_seed", yamlValue(std::to_string(sensor_seed)), spec.base.name + ": "});
-  d.scenario = base.instantiate(overrides, "draw " + std::to_string(k) + ": ");
+  d.scenario = base.instantiate(overrides, "draw " + std::to_string(k) + ": ", limits);
   return d;
 }
 
-std::vector<Draw> makeDraws(const MonteCarloSpec& spec, std::size_t first, std::size_t last) {
+std::vector<Draw> makeDraws(const MonteCarloSpec& spec, std::size_t first, std::size_t last, const RunLimits& limits) {
   const ScenarioTemplate base(spec.base.scenario);
   std::vector<Draw> draws;
   draws.reserve(last - first);
@@ -145,7 +145,7 @@ std::vector<Draw> makeDraws(const MonteCarloSpec& spec, std::size_t first, std::
   std::size_t bad = 0;
   for (std::size_t k = first; k < last; ++k) {
     try {
-      draws.push_back(makeDraw(spec, base, k));
+      draws.push_back(makeDraw(spec, base, k, limits));
     } catch (const InputError& e) {
       if (++bad <= kBadDrawsListed) errors.insert(errors.end(), e.messages().begin(), e.messages().end());
     }

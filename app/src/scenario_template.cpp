@@ -56,6 +56,18 @@ const Override& culprit(std::span<const Override> overrides, std::string_view ke
   return *best;
 }
 
+/// Messages of the validator or the preflight check, each at the source of its culprit override.
+std::vector<std::string> atOverrides(std::span<const Override> overrides, const std::string& context,
+                                     const std::vector<std::string>& messages) {
+  std::vector<std::string> located;
+  for (const std::string& m : messages) {
+    const std::string_view body = messageBody(m);
+    const std::string_view key = body.substr(0, body.find_first_of(" :"));
+    located.push_back(culprit(overrides, key).source + context + std::string(body));
+  }
+  return located;
+}
+
 /// Where a path leads in a tree that is being edited (mutable nodes).
 YAML::Node nodeAt(YAML::Node root, const std::string& index_path) {
   std::string error;
@@ -118,7 +130,8 @@ std::optional<ResolvedPath> ScenarioTemplate::resolve(const TreePath& path, std:
   return resolveTreePath(tree_, path, error);
 }
 
-Scenario ScenarioTemplate::instantiate(std::span<const Override> overrides, const std::string& context) const {
+Scenario ScenarioTemplate::instantiate(std::span<const Override> overrides, const std::string& context,
+                                       const RunLimits& limits) const {
   YAML::Node tree = YAML::Clone(tree_);
   for (const Override& o : overrides) {
     if (o.index_path == "handling_seed" || o.index_path == "sensor_seed") {
@@ -129,20 +142,21 @@ Scenario ScenarioTemplate::instantiate(std::span<const Override> overrides, cons
     if (!at.IsDefined()) throw InputError(o.source + context + o.index_path + ": no such key (internal error)");
     at = o.value;  // assigns in place: `at` refers into the tree
   }
+  Scenario scenario;
   try {
-    Scenario derived = parseScenario(tree, std::string(kDerived));
-    followEnvironment(derived, base_, overrides);
-    return derived;
+    scenario = parseScenario(tree, std::string(kDerived));
+    followEnvironment(scenario, base_, overrides);
   } catch (const InputError& e) {
     if (overrides.empty()) throw;
-    std::vector<std::string> messages;
-    for (const std::string& m : e.messages()) {
-      const std::string_view body = messageBody(m);
-      const std::string_view key = body.substr(0, body.find_first_of(" :"));
-      messages.push_back(culprit(overrides, key).source + context + std::string(body));
-    }
-    throw InputError(messages);
+    throw InputError(atOverrides(overrides, context, e.messages()));
   }
+  std::vector<std::string> problems = preflightProblems(scenario, limits);
+  if (problems.empty()) return scenario;
+  if (overrides.empty()) {
+    for (auto& p : problems) p = base_.source + ": " + context + p;
+    throw InputError(problems);
+  }
+  throw InputError(atOverrides(overrides, context, problems));
 }
 
 }  // namespace imubench::app

@@ -311,7 +311,7 @@ std::vector<SweepPoint> sweepPoints(const SweepSpec& spec) {
 }
 
 std::vector<SweepRun> makeSweepRuns(const SweepSpec& spec, const std::vector<SweepPoint>& points, std::size_t first,
-                                    std::size_t last) {
+                                    std::size_t last, const RunLimits& limits) {
   const ScenarioTemplate base(spec.base.scenario);
   const std::size_t n_seeds = spec.seeds.size();
   std::vector<SweepRun> runs;
@@ -327,7 +327,7 @@ std::vector<SweepRun> makeSweepRuns(const SweepSpec& spec, const std::vector<Swe
     overrides.push_back({"seed", yamlValue(std::to_string(spec.seeds[i % n_seeds])), spec.base.name + ": "});
     try {
       runs.push_back({i, p, spec.seeds[i % n_seeds],
-                      base.instantiate(overrides, "point " + std::to_string(p) + ": ")});
+                      base.instantiate(overrides, "point " + std::to_string(p) + ": ", limits)});
     } catch (const InputError& e) {
       if (p == last_point) continue;  // one report per point: the seed does not make a point invalid
       last_point = p;

@@ -23,6 +23,9 @@ std::optional<std::string> readBase(const std::filesystem::path& path) {
   return std::nullopt;
 }
 
+/// The limits `imubench run` checks a scenario against on this machine, without --allow-large.
+const RunLimits kLimits = RunLimits::ofThisMachine(false);
+
 MonteCarloSpec mc(const std::string& text) { return parseMonteCarloSpec(text, "mc.yaml", readBase); }
 SweepSpec sweep(const std::string& text) { return parseSweepSpec(text, "sweep.yaml", readBase); }
 
@@ -105,8 +108,8 @@ TEST(MonteCarloSpec, ReadsAndDrawsEachDrawFromItsIndexAlone) {
   EXPECT_NE(std::find(columns.begin(), columns.end(), "sensor.mag.soft_iron.rotation_deg"), columns.end());
   EXPECT_NE(std::find(columns.begin(), columns.end(), "sensor.mag.hard_iron_uT[2]"), columns.end());
 
-  const std::vector<Draw> all = makeDraws(spec, 0, spec.draws);
-  const std::vector<Draw> tail = makeDraws(spec, 4, 6);
+  const std::vector<Draw> all = makeDraws(spec, 0, spec.draws, kLimits);
+  const std::vector<Draw> tail = makeDraws(spec, 4, 6, kLimits);
   ASSERT_EQ(all.size(), 6u);
   for (std::size_t k = 0; k < 2; ++k) {
     EXPECT_EQ(all[4 + k].drawn, tail[k].drawn) << "draw " << 4 + k << " must not depend on the others";
@@ -176,7 +179,7 @@ TEST(MonteCarloSpec, AlsoSetsTheDrawnValueInTheOtherKeys) {
       "     also: [\"estimators[paper].params.fusion.declination_deg\"]}\n";
   const MonteCarloSpec spec = mc(test::replaced(kMc, item, declination));
   EXPECT_EQ(drawnColumns(spec).back(), "environment.declination_deg") << "one column: the value is drawn once";
-  for (const Draw& d : makeDraws(spec, 0, spec.draws)) {
+  for (const Draw& d : makeDraws(spec, 0, spec.draws, kLimits)) {
     const double drawn = d.drawn.back().second;
     EXPECT_DOUBLE_EQ(d.scenario.environment.declination * kRadToDeg, drawn);
     // the environment's key and the filter's
@@ -225,7 +228,7 @@ TEST(MonteCarloSpec, EstimatorsFollowADrawnEnvironmentUnlessSet) {
   const MonteCarloSpec spec = parseMonteCarloSpec(
       test::replaced(text, "  - p95(abs(paper.final_heading_deviation_deg)) < 10\n  - mean(paper.heading_rmse_deg) < 2 * mean(mahony6.heading_rmse_deg)\n", "  - max(paper.heading_rmse_deg) < 90\n"),
       "mc.yaml", read);
-  for (const Draw& d : makeDraws(spec, 0, spec.draws)) {
+  for (const Draw& d : makeDraws(spec, 0, spec.draws, kLimits)) {
     const sim::Environment& env = d.scenario.environment;
     const EstimatorSpec& paper = d.scenario.estimators[0];
     const EstimatorSpec& madgwick = d.scenario.estimators[1];
@@ -247,14 +250,27 @@ TEST(MonteCarloSpec, DrawsOutsideAKeysRangeFailBeforeAnythingRuns) {
   // a soft iron drawn near zero is singular in every draw
   const std::string soft_iron = "  - {path: sensor.mag.soft_iron, soft_iron: {symmetric: 0.05, rotation_deg: [2, 8]}}\n";
   MonteCarloSpec spec = mc(test::replaced(kMc, soft_iron, "  - {path: sensor.mag.soft_iron, uniform: [-0.01, 0.01]}\n"));
-  auto e = errorsOf([&] { makeDraws(spec, 0, spec.draws); });
+  auto e = errorsOf([&] { makeDraws(spec, 0, spec.draws, kLimits); });
   EXPECT_TRUE(anyContains(e, {"mc.yaml:9:5: draw 0: sensor.mag.soft_iron = [[", "must be invertible"})) << joined(e);
   EXPECT_TRUE(anyContains(e, {"mc_test: 6 of 6 draws are not valid scenarios (the first 3 are listed)"})) << joined(e);
   // a noise density drawn around 0.007 deg/s/rtHz with sigma 0.02 goes negative in some draws
   spec = mc(test::replaced(kMc, soft_iron, "  - {path: sensor.gyro.noise_density_dps_per_rthz, normal: {sigma: 0.02}}\n"));
-  e = errorsOf([&] { makeDraws(spec, 0, spec.draws); });
+  e = errorsOf([&] { makeDraws(spec, 0, spec.draws, kLimits); });
   EXPECT_TRUE(anyContains(e, {"mc.yaml:9:5: draw ", ": sensor.gyro.noise_density_dps_per_rthz = -", "must be >= 0"}))
       << joined(e);
+}
+
+TEST(MonteCarloSpec, EveryDrawGetsTheChecksOfARun) {
+  // a sample rate drawn so low that 20 s give fewer than 2 samples: refused before anything runs,
+  // at the variation, as imubench run refuses the scenario
+  const std::string item = "  - {path: \"estimators[paper].params.fusion.lambda_m_per_uT\", uniform: [0.05, 0.2]}\n";
+  const MonteCarloSpec spec = mc(test::replaced(kMc, item, "  - {path: simulation.sample_rate_hz, choice: [0.04, 0.02]}\n"));
+  const auto e = errorsOf([&] { makeDraws(spec, 0, spec.draws, kLimits); });
+  EXPECT_TRUE(anyContains(e, {"mc.yaml:12:5: draw 0: simulation.sample_rate_hz = 0.0", "the estimators need at least 2"}))
+      << joined(e);
+  EXPECT_TRUE(anyContains(e, {"mc_test: 6 of 6 draws are not valid scenarios"})) << joined(e);
+  const ScenarioTemplate base(spec.base.scenario);
+  EXPECT_THROW(makeDraw(spec, base, 3, kLimits), InputError);  // --draw K gets the same check
 }
 
 const std::string kSweep = R"(name: sweep_test
@@ -276,7 +292,7 @@ TEST(SweepSpec, GridPointsAndRuns) {
   const auto points = sweepPoints(spec);
   ASSERT_EQ(points.size(), 9u);
   EXPECT_EQ(points[5].x, (std::vector<double>{1.0, 1.0}));  // the first axis varies slowest
-  const auto runs = makeSweepRuns(spec, points, 0, 18);
+  const auto runs = makeSweepRuns(spec, points, 0, 18, kLimits);
   ASSERT_EQ(runs.size(), 18u);
   EXPECT_EQ(runs[11].point, 5u);
   EXPECT_EQ(runs[11].seed, 2u);
@@ -314,9 +330,29 @@ TEST(SweepSpec, BadSpecsNameFileLineColumnAndKey) {
       << joined(e);
   // a value the scenario refuses: reported at the axis, with the point
   SweepSpec negative = sweep(test::replaced(kSweep, "values: [0, 1, 2]", "values: [0, -1, 2]"));
-  e = errorsOf([&] { makeSweepRuns(negative, sweepPoints(negative), 0, 18); });
+  e = errorsOf([&] { makeSweepRuns(negative, sweepPoints(negative), 0, 18, kLimits); });
   EXPECT_TRUE(anyContains(e, {"sweep.yaml:6:5: point 3: estimators[0].params.fusion.lambda_a_per_mps2 = -1: must be >= 0"}))
       << joined(e);
+}
+
+TEST(SweepSpec, EveryPointGetsTheChecksOfARun) {
+  // a physics step so small that 20 s take 4e8 steps: large (more than --allow-large's 3e8) but
+  // feasible; 1e-10 s (2e11 steps) cannot finish, --allow-large or not
+  const std::string axis = "  - {path: \"estimators[paper].params.fusion.lambda_a_per_mps2\", values: [0, 1, 2]}\n";
+  SweepSpec spec = sweep(test::replaced(kSweep, axis, "  - {path: simulation.physics_dt_s, values: [0.001, 5e-8]}\n"));
+  const auto points = sweepPoints(spec);
+  auto e = errorsOf([&] { makeSweepRuns(spec, points, 0, points.size() * 2, kLimits); });
+  EXPECT_TRUE(anyContains(e, {"sweep.yaml:6:5: point 3: simulation.physics_dt_s = 5e-08: ",
+                              "400000001 physics steps", "needs --allow-large"}))
+      << joined(e);
+  EXPECT_FALSE(anyContains(e, {"point 0:"})) << joined(e);
+  RunLimits large = kLimits;
+  large.allow_large = true;
+  EXPECT_EQ(makeSweepRuns(spec, points, 0, points.size() * 2, large).size(), points.size() * 2);
+
+  spec = sweep(test::replaced(kSweep, axis, "  - {path: simulation.physics_dt_s, values: [0.001, 1e-10]}\n"));
+  e = errorsOf([&] { makeSweepRuns(spec, sweepPoints(spec), 0, sweepPoints(spec).size() * 2, large); });
+  EXPECT_TRUE(anyContains(e, {"sweep.yaml:6:5: point 3: simulation.physics_dt_s = 1e-10: ", "cannot finish"})) << joined(e);
 }
 
 }  // namespace

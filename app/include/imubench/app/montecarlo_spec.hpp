@@ -24,6 +24,7 @@
 
 #include "imubench/app/batch_spec.hpp"
 #include "imubench/app/distribution.hpp"
+#include "imubench/app/preflight.hpp"
 #include "imubench/eval/gate.hpp"
 
 namespace imubench::app {
@@ -57,11 +58,12 @@ struct Draw {
 /// The drawn columns: sensor_seed, then each variation's (drawnColumns(Variation)).
 std::vector<std::string> drawnColumns(const MonteCarloSpec& spec);
 
-/// Draw k (0-based), validated. Throws InputError at the spec positions of the variations.
-Draw makeDraw(const MonteCarloSpec& spec, const ScenarioTemplate& base, std::size_t k);
+/// Draw k (0-based), validated and preflight-checked under limits (ScenarioTemplate::instantiate).
+/// Throws InputError at the spec positions of the variations.
+Draw makeDraw(const MonteCarloSpec& spec, const ScenarioTemplate& base, std::size_t k, const RunLimits& limits);
 
-/// Draws [first, last), all validated before any is returned: an InputError lists the problems
+/// Draws [first, last), all checked before any is returned: an InputError lists the problems
 /// of the first few bad draws and how many are bad.
-std::vector<Draw> makeDraws(const MonteCarloSpec& spec, std::size_t first, std::size_t last);
+std::vector<Draw> makeDraws(const MonteCarloSpec& spec, std::size_t first, std::size_t last, const RunLimits& limits);
 
 }  // namespace imubench::app

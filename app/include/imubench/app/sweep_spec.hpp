@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "imubench/app/batch_spec.hpp"
+#include "imubench/app/preflight.hpp"
 
 namespace imubench::app {
 
@@ -76,8 +77,9 @@ struct SweepRun {
   Scenario scenario;
 };
 
-/// The runs [first, last), validated before any is returned (InputError at the axes' positions).
+/// The runs [first, last), validated and preflight-checked under limits before any is returned
+/// (InputError at the axes' positions).
 std::vector<SweepRun> makeSweepRuns(const SweepSpec& spec, const std::vector<SweepPoint>& points, std::size_t first,
-                                    std::size_t last);
+                                    std::size_t last, const RunLimits& limits);
 
 }  // namespace imubench::app
