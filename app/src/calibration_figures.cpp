@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "imubench/eval/figures.hpp"
@@ -23,19 +24,37 @@ eval::MagCalibration finalCalibration(const EstimatorResult& r) {
   return c;
 }
 
-std::vector<Eigen::Vector3d> corrected(const ImuStream& imu, const eval::MagCalibration& c) {
-  const auto lu = c.W.partialPivLu();
-  std::vector<Eigen::Vector3d> h;
-  h.reserve(imu.size());
-  for (const auto& s : imu) h.push_back(lu.solve(s.mag_B - c.V_uT));
-  return h;
-}
+/// One data set of figs. 6 and 7: the readings raw (no calibration) or through a calibration.
+struct FieldSet {
+  std::string name;
+  std::optional<eval::MagCalibration> calibration;
 
-std::vector<double> distanceFromSphere(const std::vector<Eigen::Vector3d>& h, double M) {
-  std::vector<double> d(h.size());
-  for (std::size_t k = 0; k < h.size(); ++k) d[k] = h[k].norm() - M;
-  return d;
-}
+  /// |h| of every reading, raw or corrected h = W^-1 (m - V) (uT).
+  std::vector<double> norms(const ImuStream& imu) const {
+    std::vector<double> r(imu.size());
+    if (!calibration) {
+      for (std::size_t k = 0; k < imu.size(); ++k) r[k] = imu[k].mag_B.norm();
+      return r;
+    }
+    const auto lu = calibration->W.partialPivLu();
+    for (std::size_t k = 0; k < imu.size(); ++k) r[k] = lu.solve(imu[k].mag_B - calibration->V_uT).norm();
+    return r;
+  }
+
+  /// The readings the point-cloud figure draws (every step-th of at most max_points), raw or corrected.
+  eval::PointCloud cloud(const ImuStream& imu, std::size_t max_points) const {
+    eval::PointCloud c{name, {}};
+    const std::size_t step = std::max<std::size_t>(1, (imu.size() + max_points - 1) / max_points);
+    const auto lu = calibration ? calibration->W.partialPivLu() : Eigen::PartialPivLU<Eigen::Matrix3d>();
+    for (std::size_t k = 0; k < imu.size(); k += step) {
+      c.points_uT.push_back(calibration ? Eigen::Vector3d(lu.solve(imu[k].mag_B - calibration->V_uT)) : imu[k].mag_B);
+    }
+    return c;
+  }
+};
+
+/// Points drawn per cloud of the point-cloud figure.
+constexpr std::size_t kCloudPoints = 2000;
 
 }  // namespace
 
@@ -48,25 +67,27 @@ void addCalibrationFigures(const Scenario& scenario, const TruthStream& truth, c
   const double M = scenario.environment.field_magnitude_uT;
   const std::vector<double> t = sampleTimes(truth);
 
-  // the three data sets of figs. 6 and 7
+  // the three data sets of figs. 6 and 7, drawn from the readings as each figure is built (not
+  // kept as whole clouds: three vectors a sample for the life of the figure jobs)
+  std::vector<FieldSet> sets{{"raw", std::nullopt}};
+  if (fit) sets.push_back({"ellipsoid fit", eval::MagCalibration{ellipsoid.fit.correction.inverse(), ellipsoid.fit.hard_iron_uT}});
+  if (ekf != results.end()) sets.push_back({ekf->spec.name + " (final)", finalCalibration(*ekf)});
   std::vector<eval::PointCloud> clouds;
-  std::vector<Eigen::Vector3d> raw;
-  for (const auto& s : imu) raw.push_back(s.mag_B);
-  clouds.push_back({"raw", raw});
-  if (fit) clouds.push_back({"ellipsoid fit", corrected(imu, {ellipsoid.fit.correction.inverse(), ellipsoid.fit.hard_iron_uT})});
-  if (ekf != results.end()) clouds.push_back({ekf->spec.name + " (final)", corrected(imu, finalCalibration(*ekf))});
-  figures.add("calibration_point_clouds.png", [clouds, M](const std::string& path, std::string* error) {
+  for (const FieldSet& set : sets) clouds.push_back(set.cloud(imu, kCloudPoints));
+  figures.add("calibration_point_clouds.png", [clouds = std::move(clouds), M](const std::string& path, std::string* error) {
     return eval::plotPointCloudProjections(path, "Magnetometer readings: raw and calibrated, with the ideal circle |h| = M",
-                                           clouds, M, 2000, error);
+                                           clouds, M, kCloudPoints, error);
   });
 
   eval::Figure distance;
   distance.title = "Distance from the ideal sphere, |h^| - M";
   distance.x_label = "time (s)";
-  for (const auto& cloud : clouds) {
+  for (const FieldSet& set : sets) {
+    std::vector<double> d = set.norms(imu);
+    for (double& r : d) r -= M;
     eval::Panel p;
-    p.y_label = cloud.name + " (uT)";
-    p.series = {lineSeries(cloud.name, t, distanceFromSphere(cloud.points_uT, M))};
+    p.y_label = set.name + " (uT)";
+    p.series = {lineSeries(set.name, t, std::move(d))};
     p.min_y_span = 1.0;
     distance.panels.push_back(std::move(p));
   }
@@ -83,11 +104,11 @@ void addCalibrationFigures(const Scenario& scenario, const TruthStream& truth, c
     const double t_start = t[pc.start];
     const double t_end = std::min(t.back(), t_start + 5.0);
     std::vector<double> tw, h_online, h_wv;
-    const std::vector<Eigen::Vector3d> final_h = clouds.back().points_uT;
+    const std::vector<double> final_norm = sets.back().norms(imu);
     for (std::size_t k = pc.start > 50 ? pc.start - 50 : 0; k < t.size() && t[k] <= t_end; ++k) {
       tw.push_back(t[k]);
       h_online.push_back(norm[k] > 0.0 ? norm[k] : std::nan(""));
-      h_wv.push_back(final_h[k].norm());
+      h_wv.push_back(final_norm[k]);
     }
     eval::Panel p;
     p.y_label = "|h| (uT)";

@@ -24,6 +24,7 @@ eval::Series lineSeries(std::string name, std::vector<double> x, std::vector<dou
   s.name = std::move(name);
   s.x = std::move(x);
   s.y = std::move(y);
+  eval::decimateForPlot(s);  // a figure waits for its job: it keeps a few thousand points, not the run
   return s;
 }
 

@@ -14,13 +14,14 @@ namespace imubench::app {
 namespace {
 
 // Memory model of a run, set against the peak RSS (/usr/bin/time) of paper_desk_rotation_9axis
-// (67,001 samples, 8 estimators, 74 channels: 242 MB, estimated 358 MB) and static_long (720,001
-// samples, 1 estimator, 4 channels: 586 MB, estimated 902 MB), both with their PNGs: truth,
-// sensor truth, imu stream, scoring and plot buffers per sample, the estimate, its channels and
-// their scores per estimator. It errs high (by about half) rather than low.
+// (67,001 samples, 8 estimators, 118 channels: 203 MB, estimated 335 MB) and static_long (720,001
+// samples, 1 estimator, 8 channels: 477 MB, estimated 703 MB), both with their PNGs: the truth
+// (144 bytes a sample), the imu stream (88) and the sensor truth (89) for the whole run, scoring
+// and figure transients, and per estimator its estimate, channels and scores. Figures keep
+// decimated series only (eval::decimateForPlot). It errs high (by about half) rather than low.
 constexpr double kBaseBytes = 64e6;                  // the process before the run: libraries, model
-constexpr double kBytesPerSample = 800.0;            // truth, imu, sensor truth, masks, figures
-constexpr double kBytesPerEstimatorSample = 300.0;   // q, heading errors, scores, figure series
+constexpr double kBytesPerSample = 560.0;            // truth, imu, sensor truth, scoring transients
+constexpr double kBytesPerEstimatorSample = 200.0;   // q, heading errors, scores, an Euler figure's angles
 constexpr double kBytesPerChannelSample = 16.0;      // a diagnostic value and its copy for scoring
 constexpr double kBytesPerSegment = 1024.0;          // expanded timeline and its seeded data
 constexpr double kChannelsUnknown = 32.0;            // channel count assumed when not constructed

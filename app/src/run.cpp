@@ -197,7 +197,11 @@ eval::MagCalibration effectiveMagCalibration(const sim::SensorTruth& sensor_trut
 
 std::vector<eval::MagCalibration> effectiveMagCalibrations(const sim::SensorTruth& sensor_truth) {
   const eval::MagCalibration first = effectiveMagCalibration(sensor_truth);
-  if (sensor_truth.hard_iron_V_series_uT.empty()) return {first};
+  const auto& V_series = sensor_truth.hard_iron_V_series_uT;
+  // a V that never changes is one calibration, not 96 bytes a sample (the scores treat both alike)
+  if (std::all_of(V_series.begin(), V_series.end(), [&](const Eigen::Vector3d& V) { return V == first.V_uT; })) {
+    return {first};
+  }
   std::vector<eval::MagCalibration> series;
   series.reserve(sensor_truth.hard_iron_V_series_uT.size());
   for (const auto& V : sensor_truth.hard_iron_V_series_uT) series.push_back({first.W, V});
@@ -239,16 +243,22 @@ void scoreEstimator(EstimatorResult& r, const TruthStream& truth, const ImuStrea
   }
 
   if (r.q_WB.empty() || !exposesCalibration(r.diagnostic_names)) return;
-  std::vector<std::vector<double>> V_hat, W_hat;  // per channel, W^ row-major
-  for (const auto& name : calibrationChannels()) (V_hat.size() < 3 ? V_hat : W_hat).push_back(r.channel(name));
+  // V^ then W^ row-major, read from the rows in place (not copied out channel by channel first)
+  std::vector<std::size_t> column;
+  for (const auto& name : calibrationChannels()) {
+    column.push_back(static_cast<std::size_t>(
+        std::find(r.diagnostic_names.begin(), r.diagnostic_names.end(), name) - r.diagnostic_names.begin()));
+  }
+  const std::size_t m = r.diagnostic_names.size();
   const std::size_t n = std::min(r.q_WB.size(), truth.size());
   std::vector<eval::MagCalibration> estimates(n);
   std::vector<Eigen::Vector3d> h_B(n), m_B(n);
   for (std::size_t k = 0; k < n; ++k) {
+    const double* row = r.diagnostics.data() + k * m;
     for (Eigen::Index i = 0; i < 3; ++i) {
-      const auto row = static_cast<std::size_t>(i);
-      estimates[k].V_uT(i) = V_hat[row][k];
-      for (Eigen::Index j = 0; j < 3; ++j) estimates[k].W(i, j) = W_hat[3 * row + static_cast<std::size_t>(j)][k];
+      const auto axis = static_cast<std::size_t>(i);
+      estimates[k].V_uT(i) = row[column[axis]];
+      for (Eigen::Index j = 0; j < 3; ++j) estimates[k].W(i, j) = row[column[3 + 3 * axis + static_cast<std::size_t>(j)]];
     }
     h_B[k] = truth[k].h_B;
     m_B[k] = imu[k].mag_B;
@@ -332,7 +342,11 @@ Handling simulateHandling(const Scenario& scenario, const sim::SampleProgress& p
 }
 
 TruthStream truthOnHandling(const Handling& handling, const Scenario& scenario) {
-  TruthStream truth = handling.truth;
+  return truthOnHandling(Handling{handling.truth, handling.stats, handling.m_W_uT}, scenario);
+}
+
+TruthStream truthOnHandling(Handling&& handling, const Scenario& scenario) {
+  TruthStream truth = std::move(handling.truth);
   const Eigen::Vector3d m_W = scenario.environment.m_W();
   if (m_W != handling.m_W_uT) {
     for (TruthSample& s : truth) s.h_B = s.q_WB.conjugate() * m_W;
@@ -417,8 +431,8 @@ RunResult runScenario(const Scenario& scenario, const RunOptions& options, std::
       live->advance();
     };
   }
-  const Handling handling = simulateHandling(scenario, on_sample);
-  TruthStream truth = truthOnHandling(handling, scenario);
+  Handling handling = simulateHandling(scenario, on_sample);
+  TruthStream truth = truthOnHandling(std::move(handling), scenario);  // the handling's truth is not kept
   stages.push_back({"simulate", secondsSince(t0)});
   live.reset();  // erases the line before the stage's own
   progress << "  simulate: " << fixed(truth.back().t_s, 1) << " s of motion, " << truth.size() << " samples, "

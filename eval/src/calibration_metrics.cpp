@@ -27,6 +27,30 @@ Eigen::Matrix3d unitDeterminant(const Eigen::Matrix3d& M) {
   return M / std::cbrt(det);
 }
 
+/// Appends |h| if h is finite (the vectors sphericity() counts).
+void appendNorm(std::vector<double>& norms, const Eigen::Vector3d& h) {
+  if (h.allFinite()) norms.push_back(h.norm());
+}
+
+/// sphericity() of the norms of the finite vectors.
+Sphericity sphericityOfNorms(const std::vector<double>& norms) {
+  Sphericity s;
+  s.count = norms.size();
+  if (norms.empty()) return s;
+  double sum = 0.0;
+  for (double r : norms) sum += r;
+  s.mean_norm_uT = sum / static_cast<double>(norms.size());
+  double sum_sq = 0.0, max_dev = 0.0;
+  for (double r : norms) {
+    const double d = r - s.mean_norm_uT;
+    sum_sq += d * d;
+    max_dev = std::max(max_dev, std::abs(d));
+  }
+  s.std_rel = std::sqrt(sum_sq / static_cast<double>(norms.size())) / s.mean_norm_uT;
+  s.max_rel = max_dev / s.mean_norm_uT;
+  return s;
+}
+
 }  // namespace
 
 double fieldDirectionErrorRad(const MagCalibration& estimate, const MagCalibration& truth, const Eigen::Vector3d& h_B) {
@@ -80,35 +104,19 @@ double softIronShapeError(const Eigen::Matrix3d& W_hat, const Eigen::Matrix3d& W
 Sphericity sphericity(std::span<const Eigen::Vector3d> h_uT) {
   std::vector<double> norms;
   norms.reserve(h_uT.size());
-  for (const auto& h : h_uT) {
-    if (h.allFinite()) norms.push_back(h.norm());
-  }
-  Sphericity s;
-  s.count = norms.size();
-  if (norms.empty()) return s;
-  double sum = 0.0;
-  for (double r : norms) sum += r;
-  s.mean_norm_uT = sum / static_cast<double>(norms.size());
-  double sum_sq = 0.0, max_dev = 0.0;
-  for (double r : norms) {
-    const double d = r - s.mean_norm_uT;
-    sum_sq += d * d;
-    max_dev = std::max(max_dev, std::abs(d));
-  }
-  s.std_rel = std::sqrt(sum_sq / static_cast<double>(norms.size())) / s.mean_norm_uT;
-  s.max_rel = max_dev / s.mean_norm_uT;
-  return s;
+  for (const auto& h : h_uT) appendNorm(norms, h);
+  return sphericityOfNorms(norms);
 }
 
 PaperConvergence paperConvergence(std::span<const Eigen::Vector3d> m_uT, const MagCalibration& final_estimate,
                                   std::span<const double> field_norm_uT, std::size_t start, std::size_t hold_samples) {
   PaperConvergence c;
   c.start = start;
-  std::vector<Eigen::Vector3d> h_wv;
-  h_wv.reserve(m_uT.size());
+  std::vector<double> h_wv_norms;  // |h_wv|, not h_wv: a third of the memory
+  h_wv_norms.reserve(m_uT.size());
   const auto lu = final_estimate.W.partialPivLu();
-  for (const auto& m : m_uT) h_wv.push_back(lu.solve(m - final_estimate.V_uT));
-  const Sphericity s = sphericity(h_wv);
+  for (const auto& m : m_uT) appendNorm(h_wv_norms, lu.solve(m - final_estimate.V_uT));
+  const Sphericity s = sphericityOfNorms(h_wv_norms);
   if (s.count == 0) return c;
   c.mean_norm_uT = s.mean_norm_uT;
   c.std_norm_uT = s.std_rel * s.mean_norm_uT;
@@ -202,15 +210,15 @@ CalibrationScore scoreCalibration(std::span<const double> t_s, std::span<const M
   s.hard_iron_error_uT = hardIronErrorUt(final_estimate.V_uT, final_truth.V_uT);
   s.soft_iron_error_scale_free = softIronErrorScaleFree(final_estimate.W, final_truth.W);
   s.soft_iron_shape_error = softIronShapeError(final_estimate.W, final_truth.W);
-  std::vector<Eigen::Vector3d> raw, corrected;
+  std::vector<double> raw_norms, corrected_norms;
   const auto lu = final_estimate.W.partialPivLu();
   for (std::size_t k = 0; k < m_uT.size(); ++k) {
     if (!mask.empty() && (k >= mask.size() || mask[k] == 0)) continue;
-    raw.push_back(m_uT[k]);
-    corrected.push_back(lu.solve(m_uT[k] - final_estimate.V_uT));
+    appendNorm(raw_norms, m_uT[k]);
+    appendNorm(corrected_norms, lu.solve(m_uT[k] - final_estimate.V_uT));
   }
-  s.raw = sphericity(raw);
-  s.calibrated = sphericity(corrected);
+  s.raw = sphericityOfNorms(raw_norms);
+  s.calibrated = sphericityOfNorms(corrected_norms);
   if (!field_norm_uT.empty()) {
     s.paper_convergence =
         paperConvergence(m_uT, final_estimate, field_norm_uT, scoring.calibration_start, scoring.paper_hold_samples);

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "imubench/core/params.hpp"
 #include "imubench/eval/attitude_error.hpp"
@@ -99,8 +100,10 @@ bool plotEuler(const std::string& path, std::span<const double> t_s, std::span<c
     truth.line_width_px = 1;
     truth.x.assign(t_s.begin(), t_s.begin() + static_cast<std::ptrdiff_t>(n));
     est.x = truth.x;
-    truth.y = breakAtWraps(truth_deg[k], truth.x);
-    est.y = breakAtWraps(est_deg[k], est.x);
+    truth.y = breakAtWraps(std::exchange(truth_deg[k], {}), truth.x);
+    est.y = breakAtWraps(std::exchange(est_deg[k], {}), est.x);
+    decimateForPlot(truth);
+    decimateForPlot(est);
     p.series.push_back(std::move(est));
     p.series.push_back(std::move(truth));
     f.panels.push_back(std::move(p));

@@ -411,6 +411,29 @@ std::vector<PolylineRun> decimateMinMax(std::span<const double> x, std::span<con
   return runs;
 }
 
+void decimateForPlot(Series& series) {
+  const std::size_t n = std::min(series.x.size(), series.y.size());
+  if (series.style == SeriesStyle::kMarkers || n <= 4 * static_cast<std::size_t>(kKeptColumns)) return;
+  double x_min = std::numeric_limits<double>::infinity(), x_max = -x_min;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(series.x[i]) || !std::isfinite(series.y[i])) continue;
+    x_min = std::min(x_min, series.x[i]);
+    x_max = std::max(x_max, series.x[i]);
+  }
+  if (!(x_max > x_min)) return;
+  std::vector<double> x, y;
+  for (const PolylineRun& run : decimateMinMax(series.x, series.y, x_min, x_max, kKeptColumns)) {
+    if (!x.empty()) {
+      x.push_back(0.5 * (x.back() + run.x.front()));
+      y.push_back(std::numeric_limits<double>::quiet_NaN());
+    }
+    x.insert(x.end(), run.x.begin(), run.x.end());
+    y.insert(y.end(), run.y.begin(), run.y.end());
+  }
+  series.x = std::move(x);
+  series.y = std::move(y);
+}
+
 namespace detail {
 
 /// [decision] PNG encoding: OpenCV's fast defaults (the "sub" row filter, zlib level 1) but zlib's

@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
     const ImuStream& imu = m.imu;
     const app::EllipsoidBaseline ellipsoid = app::fitEllipsoidBaseline(m.truth, imu, m.sensor_truth, scenario.evaluation,
                                                                        scenario.calibration_window);
-    const auto specs = app::withFixedCalibration(scenario.estimators, ellipsoid.fit);
+    const auto specs = app::withFixedCalibration(scenario.estimators, ellipsoid.fit).run;
     std::printf("samples %zu\n", imu.size());
     for (const auto& spec : specs) {
       auto estimator = makeEstimator(spec);

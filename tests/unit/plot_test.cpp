@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -149,6 +150,29 @@ TEST(Decimate, ShortButDensePiecesAreReducedToo) {
     EXPECT_LE(r.x.size(), 4u * 3u);  // at most 3 columns a piece
   }
   EXPECT_LT(points, 4u * (columns + runs.size()));
+}
+
+TEST(Decimate, ForPlotBoundsTheSeriesAndKeepsExtremesEndsAndBreaks) {
+  Series s;
+  for (int k = 0; k < 720001; ++k) {  // two hours at 100 Hz with one spike and one gap
+    s.x.push_back(0.01 * k);
+    s.y.push_back(k == 333333 ? 50.0 : (k >= 500000 && k < 500100 ? kNaN : std::sin(0.001 * k)));
+  }
+  decimateForPlot(s);
+  ASSERT_EQ(s.x.size(), s.y.size());
+  EXPECT_LE(s.x.size(), 4u * (kKeptColumns + 2) + 1);
+  EXPECT_EQ(s.x.front(), 0.0);
+  EXPECT_EQ(s.x.back(), 0.01 * 720000);
+  double peak = 0.0;
+  for (double v : s.y) peak = v > peak ? v : peak;
+  EXPECT_EQ(peak, 50.0);
+  EXPECT_EQ(std::count_if(s.y.begin(), s.y.end(), [](double v) { return std::isnan(v); }), 1);  // the gap
+  for (std::size_t i = 1; i < s.x.size(); ++i) EXPECT_LE(s.x[i - 1], s.x[i]);
+  Series dots = s;
+  dots.style = SeriesStyle::kMarkers;
+  const std::size_t kept = dots.x.size();
+  decimateForPlot(dots);  // markers and short series are left alone
+  EXPECT_EQ(dots.x.size(), kept);
 }
 
 TEST(Figures, HeadingDeviationEulerAndSeries) {

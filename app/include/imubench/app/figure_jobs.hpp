@@ -34,7 +34,7 @@ class FigureJobs {
   std::vector<std::function<void()>>& jobs_;
 };
 
-/// A line series named name through (x, y).
+/// A line series named name through (x, y), reduced by eval::decimateForPlot() (x ascending).
 eval::Series lineSeries(std::string name, std::vector<double> x, std::vector<double> y);
 
 /// One series of a diagnostic channel for every estimator that has it, named "<estimator> <label>".

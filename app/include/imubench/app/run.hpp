@@ -171,6 +171,8 @@ Handling simulateHandling(const Scenario& scenario, const sim::SampleProgress& p
 /// handling's attitude instead of MuJoCo's magnetometer), with its labelled magnetic disturbances
 /// applied (they change the field, so they are part of the truth).
 TruthStream truthOnHandling(const Handling& handling, const Scenario& scenario);
+/// The same on a handling that is not needed again: its truth is moved, not copied.
+TruthStream truthOnHandling(Handling&& handling, const Scenario& scenario);
 
 /// Stage 2, the device: the sensor model's stream and its truth.
 struct Measurement {

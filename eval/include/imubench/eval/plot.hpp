@@ -106,4 +106,13 @@ struct PolylineRun {
 std::vector<PolylineRun> decimateMinMax(std::span<const double> x, std::span<const double> y, double x_min,
                                         double x_max, int columns);
 
+/// Columns a long line series keeps (decimateForPlot): about four per pixel of a 1200 px figure's
+/// plot area, so its drawing changes by at most one of these columns' worth of x.
+inline constexpr int kKeptColumns = 4096;
+
+/// Reduces a line series (not markers) to decimateMinMax over kKeptColumns columns of its own x
+/// range, the pieces joined again by NaN breaks: a figure built from it holds a few thousand
+/// points whatever the run's length. x must be ascending; a short series is left as it is.
+void decimateForPlot(Series& series);
+
 }  // namespace imubench::eval
