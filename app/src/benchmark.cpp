@@ -78,6 +78,19 @@ double meanOver(const Row& row, const Metric& metric) {
 
 std::string cell(double x) { return std::isfinite(x) ? formatNumber("%.2f", x) : "n/a"; }
 
+/// A trial's figure in the tables: "invalid" for a broken estimate (invalid_estimate_samples > 0).
+std::string scoreCell(const ReplayScore* s, const Metric& metric) {
+  if (s == nullptr) return "";
+  return s->invalid.samples > 0 ? "invalid" : cell(metric.of(*s));
+}
+
+/// A row's mean in the tables: "invalid" if the estimate broke on any trial.
+std::string meanCell(const Row& row, const Metric& metric) {
+  const bool invalid = std::any_of(row.per_trial.begin(), row.per_trial.end(),
+                                   [](const ReplayScore* s) { return s != nullptr && s->invalid.samples > 0; });
+  return invalid ? "invalid" : cell(meanOver(row, metric));
+}
+
 /// Grouped bars of total RMSE per trial and the mean, with and without the heading offset. A
 /// six-axis filter's heading can be off by 100 deg and more: the axis stops at 2.5 times the
 /// median bar (if a bar is taller), whose value is then written on it.
@@ -134,6 +147,7 @@ void writeBenchmarkCsv(const fs::path& path, const ReplayConfig& config, const B
   std::vector<std::string> columns = {"trial", "estimator", "type"};
   for (const Metric& m : metrics()) columns.emplace_back(m.key);
   columns.emplace_back("samples_scored");
+  columns.emplace_back("invalid_estimate_samples");
   CsvWriter csv(path, columns);
   const std::vector<Row> table = tableRows(config, result);
   for (std::size_t t = 0; t < result.trials.size(); ++t) {
@@ -142,16 +156,19 @@ void writeBenchmarkCsv(const fs::path& path, const ReplayConfig& config, const B
       if (s == nullptr) continue;
       csv << result.trials[t].name << row.name << row.type;
       for (const Metric& m : metrics()) csv << m.of(*s);
-      csv << static_cast<double>(s->attitude.samples_scored);
+      csv << static_cast<double>(s->attitude.samples_scored) << static_cast<double>(s->invalid.samples);
       csv.endRow();
     }
   }
   for (const Row& row : table) {
     csv << "mean" << row.name << row.type;
     for (const Metric& m : metrics()) csv << meanOver(row, m);
-    double samples = 0.0;
-    for (const ReplayScore* s : row.per_trial) samples += s != nullptr ? static_cast<double>(s->attitude.samples_scored) : 0.0;
-    csv << samples;
+    double samples = 0.0, invalid = 0.0;
+    for (const ReplayScore* s : row.per_trial) {
+      samples += s != nullptr ? static_cast<double>(s->attitude.samples_scored) : 0.0;
+      invalid += s != nullptr ? static_cast<double>(s->invalid.samples) : 0.0;
+    }
+    csv << samples << invalid;
     csv.endRow();
   }
   csv.close();
@@ -163,12 +180,20 @@ std::string benchmarkMarkdown(const ReplayConfig& config, const fs::path& folder
   md += std::to_string(result.trials.size()) +
         " logs, scored with BROAD's protocol (error quaternion in the world frame; RMSE over the movement rows "
         "with a reference; docs/replay.md). The mean is over the trials of the per-trial RMSEs.\n\n";
+  for (const Row& row : table) {
+    for (std::size_t t = 0; t < row.per_trial.size(); ++t) {
+      const ReplayScore* s = row.per_trial[t];
+      if (s == nullptr || s->invalid.samples == 0) continue;
+      md += "**`" + row.name + "` on `" + result.trials[t].name + "` gave " + s->invalidText() +
+            "**: its figures there, and its means, are not scores and read \"invalid\".\n\n";
+    }
+  }
   md += "| estimator | type | total | heading | inclination | total, offset removed | heading, offset removed |\n"
         "|---|---|---|---|---|---|---|\n";
   for (const Row& row : table) {
-    md += "| `" + row.name + "` | " + row.type + " | " + cell(meanOver(row, metrics()[0])) + " | " +
-          cell(meanOver(row, metrics()[1])) + " | " + cell(meanOver(row, metrics()[2])) + " | " +
-          cell(meanOver(row, metrics()[4])) + " | " + cell(meanOver(row, metrics()[5])) + " |\n";
+    md += "| `" + row.name + "` | " + row.type + " | " + meanCell(row, metrics()[0]) + " | " +
+          meanCell(row, metrics()[1]) + " | " + meanCell(row, metrics()[2]) + " | " + meanCell(row, metrics()[4]) +
+          " | " + meanCell(row, metrics()[5]) + " |\n";
   }
   for (const std::size_t m : {std::size_t{0}, std::size_t{1}, std::size_t{2}, std::size_t{4}}) {
     md += "\n## " + std::string(metrics()[m].title) + " per trial (deg)\n\n| estimator |";
@@ -178,8 +203,8 @@ std::string benchmarkMarkdown(const ReplayConfig& config, const fs::path& folder
     md += "\n";
     for (const Row& row : table) {
       md += "| `" + row.name + "` |";
-      for (const ReplayScore* s : row.per_trial) md += ' ' + (s != nullptr ? cell(metrics()[m].of(*s)) : "") + " |";
-      md += ' ' + cell(meanOver(row, metrics()[m])) + " |\n";
+      for (const ReplayScore* s : row.per_trial) md += ' ' + scoreCell(s, metrics()[m]) + " |";
+      md += ' ' + meanCell(row, metrics()[m]) + " |\n";
     }
   }
   md += "\n## Checks\n\n";

@@ -85,6 +85,8 @@ ReplayScore scoreReplay(const RecordedLog& log, std::span<const Eigen::Quaternio
   s.attitude = eval::scoreAttitude(q_est_WB, q_ref, mask);
   s.offset_removed = eval::scoreAttitudeHeadingOffsetRemoved(q_est_WB, q_ref, mask);
   if (!phases.empty()) s.phases = eval::scoreByLabel(q_est_WB, q_ref, phases);
+  s.invalid = eval::countInvalidEstimates(q_est_WB);
+  if (s.invalid.samples > 0) s.first_invalid_t_s = log.imu[std::min(s.invalid.first, log.imu.size() - 1)].t_s;
   if (!mag_calibrated.empty()) {
     std::size_t on = 0;
     for (std::size_t k = 0; k < mag_calibrated.size(); ++k) {
@@ -202,6 +204,9 @@ ReplayResult replayLog(const ReplayConfig& given, const fs::path& log_path, cons
   result.summary = result.folder / "summary.md";
   for (const auto& p : plots) result.plots.push_back(result.folder / p);
   for (const ReplayEstimate& e : estimates) {
+    if (e.score.invalid.samples > 0) {
+      out << "  warning: " << e.result.spec.name << ": " << e.score.invalidText() << "; its attitude figures are not scores\n";
+    }
     const eval::AttitudeMetrics& a = e.score.attitude;
     out << "  " << e.result.spec.name << ": total " << formatNumber("%.3f", a.total_rmse_deg) << " deg, heading "
         << formatNumber("%.3f", a.heading_rmse_deg) << " deg, inclination "

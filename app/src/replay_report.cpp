@@ -23,6 +23,10 @@ void writeAttitude(JsonWriter& json, const eval::AttitudeMetrics& a) {
 
 void writeScore(JsonWriter& json, const ReplayScore& s) {
   writeAttitude(json, s.attitude);
+  // a broken estimate is flagged, as in a run's metrics.json
+  json.key("estimates_valid").boolean(s.invalid.samples == 0);
+  json.key("invalid_estimate_samples").integer(static_cast<std::int64_t>(s.invalid.samples));
+  json.key("first_invalid_estimate_s").number(s.first_invalid_t_s);
   json.key("heading_offset_removed").beginObject();
   json.key("heading_offset_deg").number(s.offset_removed.heading_offset_deg);
   json.key("total_rmse_deg").number(s.offset_removed.attitude.total_rmse_deg);
@@ -163,6 +167,13 @@ std::string replaySummaryMarkdown(const ReplayConfig& config, const RecordedLog&
           formatNumber("%.3g", env.declination_rad * kRadToDeg) + " deg.\n\n";
     md += environmentDifferencesMarkdown(config.estimators, env);
   }
+  const auto flag = [&](const std::string& name, const ReplayScore& s) {
+    if (s.invalid.samples > 0) {
+      md += "**" + name + " gave " + s.invalidText() + "**: its figures are not scores and read \"invalid\" below.\n\n";
+    }
+  };
+  for (const ReplayEstimate& e : estimates) flag("`" + e.result.spec.name + "`", e.score);
+  if (device) flag("the logger's own estimate", *device);
   if (!log.hasReference()) {
     md += "The log has no reference orientation: nothing is scored.\n\n";
   } else {
@@ -175,6 +186,11 @@ std::string replaySummaryMarkdown(const ReplayConfig& config, const RecordedLog&
     md += "| estimator | total RMSE | heading RMSE | inclination RMSE | heading offset | total, offset removed | "
           "heading, offset removed | rows scored |\n|---|---|---|---|---|---|---|---|\n";
     auto row = [&](const std::string& name, const ReplayScore& s) {
+      if (s.invalid.samples > 0) {
+        md += "| " + name + " | invalid | invalid | invalid | invalid | invalid | invalid | " +
+              std::to_string(s.attitude.samples_scored) + " |\n";
+        return;
+      }
       md += "| " + name + " | " + deg(s.attitude.total_rmse_deg) + " | " + deg(s.attitude.heading_rmse_deg) + " | " +
             deg(s.attitude.inclination_rmse_deg) + " | " + deg(s.offset_removed.heading_offset_deg) + " | " +
             deg(s.offset_removed.attitude.total_rmse_deg) + " | " + deg(s.offset_removed.attitude.heading_rmse_deg) +

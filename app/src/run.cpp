@@ -116,11 +116,13 @@ void writeEstimateCsv(const fs::path& path, const ImuStream& imu, const Estimato
   csv.close();
 }
 
-std::string EstimatorResult::invalidText() const {
+std::string invalidEstimatesText(const eval::InvalidEstimates& invalid, double first_invalid_t_s) {
   if (invalid.samples == 0) return "";
   return std::to_string(invalid.samples) + " invalid estimates (NaN, zero or non-unit quaternions) from t = " +
          formatExact(first_invalid_t_s) + " s";
 }
+
+std::string EstimatorResult::invalidText() const { return invalidEstimatesText(invalid, first_invalid_t_s); }
 
 std::vector<double> EstimatorResult::channel(const std::string& name) const {
   const auto it = std::find(diagnostic_names.begin(), diagnostic_names.end(), name);

@@ -83,8 +83,10 @@ HeadingOffsetRemoved scoreAttitudeHeadingOffsetRemoved(std::span<const Eigen::Qu
   std::size_t n = std::min(q_est.size(), q_true.size());
   if (!mask.empty()) n = std::min(n, mask.size());
   std::vector<double> psi;
+  bool invalid = false;  // a zero quaternion normalises to itself: its heading would be 0, an offset that looks fine
   for (std::size_t i = 0; i < n; ++i) {
     if ((!mask.empty() && mask[i] == 0) || hasNaN(q_true[i])) continue;
+    invalid = invalid || !isValidEstimate(q_est[i]);
     psi.push_back(headingComponentRad(q_est[i].normalized() * q_true[i].normalized().conjugate()));
   }
   double sin_sum = 0.0, cos_sum = 0.0;
@@ -96,7 +98,7 @@ HeadingOffsetRemoved scoreAttitudeHeadingOffsetRemoved(std::span<const Eigen::Qu
   double residual_sum = 0.0;
   for (double a : psi) residual_sum += wrapPi(a - circular_mean);
   HeadingOffsetRemoved out;
-  const double offset = psi.empty() ? kNaN : wrapPi(circular_mean + residual_sum / static_cast<double>(psi.size()));
+  const double offset = psi.empty() || invalid ? kNaN : wrapPi(circular_mean + residual_sum / static_cast<double>(psi.size()));
   out.heading_offset_deg = offset * kRadToDeg;
   const Eigen::Quaterniond unshift(Eigen::AngleAxisd(-offset, Eigen::Vector3d::UnitZ()));
   std::vector<Eigen::Quaterniond> shifted(n);

@@ -150,6 +150,41 @@ TEST_F(Replay, BenchmarkWritesTheReplaysBytesWhateverTheJobs) {
   EXPECT_NE(one.err.find("benchmark: 8/8 (100%)"), std::string::npos) << one.err;  // 2 reads + 2 x 3 estimators
 }
 
+TEST_F(Replay, ABrokenEstimatorIsFlaggedNotScored) {
+  // beta 1e300 drives madgwick6 to zero quaternions; a replay and a benchmark said nothing of it
+  writeFile(config_, kConfig + "  - {name: broken, type: madgwick6, params: {beta_radps: 1e300}}\n");
+  const CliResult r = replay(excerptPath(), dir_ / "out", {"--no-plots"});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_NE(r.out.find("warning: broken: "), std::string::npos) << r.out;
+  const std::string json = readFile(dir_ / "out" / "metrics.json");
+  const auto block = json.find("\"broken\": {");
+  ASSERT_NE(block, std::string::npos);
+  EXPECT_NE(json.find("\"estimates_valid\": false", block), std::string::npos);
+  EXPECT_GT(metric(json, "broken", "invalid_estimate_samples"), 100.0);
+  EXPECT_TRUE(std::isnan(metric(json, "broken", "total_rmse_deg")));
+  EXPECT_EQ(metric(json, "paper", "invalid_estimate_samples"), 0.0);
+  EXPECT_NE(json.find("\"estimates_valid\": true"), std::string::npos);
+  const std::string md = readFile(dir_ / "out" / "summary.md");
+  EXPECT_NE(md.find("**`broken` gave "), std::string::npos) << md;
+  EXPECT_NE(md.find("| `broken` | invalid | invalid |"), std::string::npos) << md;
+  EXPECT_EQ(md.find("**`paper` gave"), std::string::npos) << md;
+
+  fs::create_directories(dir_ / "logs");
+  fs::copy_file(excerptPath(), dir_ / "logs" / "a_trial.csv.gz");
+  const CliResult b = cli({"benchmark", (dir_ / "logs").string(), "--config", config_.string(), "--out",
+                           (dir_ / "bench").string(), "--jobs", "1"});
+  ASSERT_EQ(b.code, kExitOk) << b.err;
+  EXPECT_TRUE(std::isnan(metric(json, "broken", "heading_offset_deg")));
+  const std::string bench_md = readFile(dir_ / "bench" / "benchmark.md");
+  EXPECT_NE(bench_md.find("**`broken` on `a_trial` gave "), std::string::npos) << bench_md;
+  EXPECT_NE(bench_md.find("| `broken` | madgwick6 | invalid | invalid |"), std::string::npos) << bench_md;
+  const CsvTable table = readCsv(dir_ / "bench" / "benchmark.csv");
+  ASSERT_EQ(table.header.back(), "invalid_estimate_samples");
+  for (const auto& row : table.rows) {
+    EXPECT_EQ(row.back() != "0", row[1] == "broken") << row[0] << " " << row[1] << ": " << row.back();
+  }
+}
+
 TEST_F(Replay, ALogInAnotherLayoutReplaysToTheSameErrors) {
   otherLayout(excerptCells()).write(dir_ / "other.csv", ';');
   writeFile(config_, kConfig + kOtherLayout);

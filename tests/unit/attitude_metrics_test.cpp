@@ -171,6 +171,11 @@ TEST(ScoreAttitude, InvalidEstimatesAreCountedAndMakeEveryFigureNaN) {
   const std::vector<std::uint8_t> mask{1, 0, 0, 1};
   EXPECT_EQ(scoreAttitude(est, truth, mask).samples_invalid, 0u);
   EXPECT_NEAR(scoreAttitude(est, truth, mask).heading_rmse_deg, 0.0, 1e-6);
+  // nor does the heading offset: the zero quaternion's heading is 0, which would look like a fit
+  const HeadingOffsetRemoved removed = scoreAttitudeHeadingOffsetRemoved(est, truth);
+  EXPECT_TRUE(std::isnan(removed.heading_offset_deg));
+  EXPECT_TRUE(std::isnan(removed.attitude.heading_rmse_deg));
+  EXPECT_NEAR(scoreAttitudeHeadingOffsetRemoved(est, truth, mask).heading_offset_deg, 0.0, 1e-6);
   const InvalidEstimates invalid = countInvalidEstimates(est);
   EXPECT_EQ(invalid.samples, 2u);
   EXPECT_EQ(invalid.first, 1u);

@@ -33,6 +33,13 @@ struct ReplayScore {
   std::vector<eval::LabelledMetrics> phases;  ///< per phase label over every row with a reference
   double mag_calibrated_time_s = std::numeric_limits<double>::quiet_NaN();  ///< first row its mag_calibrated flag is set
   double mag_calibrated_fraction = std::numeric_limits<double>::quiet_NaN();  ///< rows with the flag set (estimators with one)
+  /// NaN, zero or non-unit quaternions over every row, scored or not (eval::isValidEstimate()):
+  /// with any, the estimate is flagged and not reported as a score, as in a run's metrics.json
+  eval::InvalidEstimates invalid;
+  double first_invalid_t_s = std::numeric_limits<double>::quiet_NaN();  ///< time of the first one (s)
+
+  /// invalidEstimatesText() of this score.
+  std::string invalidText() const { return invalidEstimatesText(invalid, first_invalid_t_s); }
 };
 
 /// The environment the log's estimators may know: the config's values where set, the rest from the

@@ -82,6 +82,10 @@ struct EstimatorResult {
   std::string invalidText() const;
 };
 
+/// "1100 invalid estimates (NaN, zero or non-unit quaternions) from t = 0.01 s", "" if none: the
+/// words of metrics.json's flag in summary.md and on the terminal (run, replay, benchmark).
+std::string invalidEstimatesText(const eval::InvalidEstimates& invalid, double first_invalid_t_s);
+
 /// For an estimator with a calibration gate (mag_calibrated channel) that fused the field on under
 /// half of the run (fraction of samples with the flag set): a summary.md warning saying so and
 /// when the gate opened (NaN: never); empty otherwise. Its heading was not magnetically

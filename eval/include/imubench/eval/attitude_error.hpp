@@ -70,7 +70,7 @@ double headingComponentRad(const Eigen::Quaterniond& q_e);
 /// inclination error is unchanged.
 struct HeadingOffsetRemoved {
   AttitudeMetrics attitude;           ///< of the shifted estimate, over the same samples
-  double heading_offset_deg = 0.0;    ///< the offset removed, (-180, 180] (NaN if nothing is scored)
+  double heading_offset_deg = 0.0;    ///< the offset removed, (-180, 180] (NaN if nothing is scored or a scored estimate is invalid)
 };
 
 /// The offset is the least-squares one: the mean of psi over the scored samples (as in
