@@ -33,3 +33,13 @@ imubench_add_fuzzer(log_fuzz SOURCE log_fuzz.cpp
 imubench_add_fuzzer(replay_config_fuzz SOURCE replay_config_fuzz.cpp
   SEEDS ${PROJECT_SOURCE_DIR}/scenarios ${CMAKE_CURRENT_SOURCE_DIR}/seeds/replay
   DICT ${CMAKE_CURRENT_SOURCE_DIR}/replay.dict)
+# the spec readers read their base scenario files from scenarios/, held in memory (scenario_files.hpp)
+imubench_add_fuzzer(sweep_spec_fuzz SOURCE sweep_spec_fuzz.cpp
+  SEEDS ${PROJECT_SOURCE_DIR}/scenarios ${CMAKE_CURRENT_SOURCE_DIR}/seeds/batch
+  DICT ${CMAKE_CURRENT_SOURCE_DIR}/batch.dict)
+imubench_add_fuzzer(montecarlo_spec_fuzz SOURCE montecarlo_spec_fuzz.cpp
+  SEEDS ${PROJECT_SOURCE_DIR}/scenarios ${CMAKE_CURRENT_SOURCE_DIR}/seeds/batch
+  DICT ${CMAKE_CURRENT_SOURCE_DIR}/batch.dict)
+foreach(spec_fuzzer sweep_spec_fuzz montecarlo_spec_fuzz)
+  target_compile_definitions(${spec_fuzzer} PRIVATE IMUBENCH_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+endforeach()
