@@ -93,11 +93,15 @@ Handling simulateInField(const Scenario& scenario, const sim::Environment& field
 /// Every run allocates the same large buffers (streams of a few MB). glibc serves buffers above
 /// its mmap threshold with mmap and unmaps them at free (or trims a freed heap top), so each run
 /// page-faults its buffers in again: about a quarter of a batch's CPU time. Raising the threshold to
-/// glibc's maximum and the trim threshold lets later runs reuse the freed memory.
+/// glibc's maximum and the trim threshold lets later runs reuse the freed memory. A worker thread's
+/// own arena grows in heaps of at most 64 MB and unmaps a heap once it is empty, which the trim
+/// threshold does not stop: one arena for all threads (a run allocates a few large buffers, so
+/// they rarely wait for its lock) saves the other workers' faults, a tenth of a draw's CPU on 2 jobs.
 void keepFreedBuffersForReuse() {
 #if defined(__GLIBC__)
   mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
   mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024);
+  mallopt(M_ARENA_MAX, 1);
 #endif
 }
 

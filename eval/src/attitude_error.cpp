@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "imubench/core/params.hpp"
 #include "imubench/estimator/quaternion.hpp"
@@ -14,6 +15,13 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 bool hasNaN(const Eigen::Quaterniond& q) { return q.coeffs().array().isNaN().any(); }
 
+/// q_e = q_est q_true^-1 (both normalised), or nothing for an invalid estimate or a NaN truth.
+std::optional<Eigen::Quaterniond> errorQuaternion(const Eigen::Quaterniond& q_est_WB,
+                                                  const Eigen::Quaterniond& q_true_WB) {
+  if (!isValidEstimate(q_est_WB) || hasNaN(q_true_WB)) return std::nullopt;
+  return q_est_WB.normalized() * q_true_WB.normalized().conjugate();
+}
+
 }  // namespace
 
 bool isValidEstimate(const Eigen::Quaterniond& q_est_WB) {
@@ -22,8 +30,9 @@ bool isValidEstimate(const Eigen::Quaterniond& q_est_WB) {
 }
 
 AttitudeError attitudeError(const Eigen::Quaterniond& q_est_WB, const Eigen::Quaterniond& q_true_WB) {
-  if (!isValidEstimate(q_est_WB) || hasNaN(q_true_WB)) return {kNaN, kNaN, kNaN, kNaN};
-  const Eigen::Quaterniond q_e = q_est_WB.normalized() * q_true_WB.normalized().conjugate();
+  const std::optional<Eigen::Quaterniond> error = errorQuaternion(q_est_WB, q_true_WB);
+  if (!error) return {kNaN, kNaN, kNaN, kNaN};
+  const Eigen::Quaterniond& q_e = *error;
   const double w = std::abs(q_e.w()), z = std::abs(q_e.z());
   AttitudeError e;
   e.total_rad = 2.0 * std::acos(std::min(1.0, w));
@@ -132,7 +141,11 @@ std::vector<double> signedHeadingErrors(std::span<const Eigen::Quaterniond> q_es
                                         std::span<const Eigen::Quaterniond> q_true) {
   const std::size_t n = std::min(q_est.size(), q_true.size());
   std::vector<double> out(n);
-  for (std::size_t i = 0; i < n; ++i) out[i] = attitudeError(q_est[i], q_true[i]).heading_signed_rad;
+  // only the heading of q_e: a quarter of attitudeError()'s transcendental functions
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::optional<Eigen::Quaterniond> error = errorQuaternion(q_est[i], q_true[i]);
+    out[i] = error ? headingRad(*error) : kNaN;
+  }
   return out;
 }
 

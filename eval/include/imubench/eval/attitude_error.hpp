@@ -92,7 +92,8 @@ InvalidEstimates countInvalidEstimates(std::span<const Eigen::Quaterniond> q_est
 std::vector<std::uint8_t> scoringMask(std::span<const double> t_s, double warmup_s,
                                       std::span<const std::uint8_t> movement = {});
 
-/// Signed heading error (rad, (-pi, pi]) per sample; NaN where the truth has NaN.
+/// Signed heading error (rad, (-pi, pi]) per sample; NaN where the truth has NaN or the estimate is
+/// invalid.
 std::vector<double> signedHeadingErrors(std::span<const Eigen::Quaterniond> q_est,
                                         std::span<const Eigen::Quaterniond> q_true);
 
