@@ -46,8 +46,9 @@ ReplayConfig parseReplayConfig(const std::string& yaml_text, const std::string& 
   const YAML::Node* list = top.take("estimators");
   for (std::size_t i = 0; list != nullptr && list->IsSequence() && i < list->size(); ++i) {
     const YAML::Node item = (*list)[i];
+    // an item without `type` (reported above) gives an invalid node, whose IsScalar() throws
     const YAML::Node type = item.IsMap() ? item["type"] : YAML::Node();
-    if (!type.IsScalar()) continue;
+    if (!type.IsDefined() || !type.IsScalar()) continue;
     const auto parsed = estimatorTypeFromName(type.Scalar());
     if (!parsed || EstimatorSpec{"", *parsed}.fixedCalibration() == nullptr) continue;
     errors.push_back(locate(file, type.Mark()) + "estimators[" + std::to_string(i) + "].type = " + type.Scalar() +

@@ -220,6 +220,9 @@ TEST(ReplayConfigMessages, AReplayConfigGetsTheScenarioReadersChecks) {
             std::string::npos);
   EXPECT_NE(message(config + "name: s\n").find("r.yaml:4:1: name: duplicate key (first given at line 1)"),
             std::string::npos);
+  // an estimator without a type threw YAML::InvalidNode out of the reader (found by replay_config_fuzz)
+  const std::string untyped = "name: r\nestimators:\n  - {name: m, typ: mahony6}\n";
+  EXPECT_NE(message(untyped).find("r.yaml:3:5: estimators[0]"), std::string::npos) << message(untyped);
 }
 
 }  // namespace

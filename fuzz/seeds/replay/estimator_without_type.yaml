@@ -1,0 +1,4 @@
+name: untyped
+estimators:
+  - {name: paper, type: paper}
+  - {name: mahony6, typ: mahony6}
