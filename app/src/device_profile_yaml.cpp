@@ -6,6 +6,7 @@
 #include <map>
 
 #include "imubench/app/errors.hpp"
+#include "imubench/app/scenario.hpp"
 #include "imubench/app/yaml_reader.hpp"
 #include "imubench/app/yaml_writer.hpp"
 #include "imubench/core/format.hpp"
@@ -140,6 +141,37 @@ std::map<std::string, std::string> profileNotes(const twin::DeviceProfile& p) {
   return notes;
 }
 
+/// The fitted dipole as a `disturbances:` item over the whole log, commented out where it does
+/// not explain the residual field (twin::explainsTheResidual), so that it can be tried by hand.
+std::string dipoleYaml(const twin::DeviceProfile& profile) {
+  const twin::DipoleFit& d = *profile.dipole;
+  const bool kept = !profile.disturbances.empty();
+  std::string out = "# The iron fit's residual field: " + formatNumber("%.3g", d.residual_rms_before_uT.value) +
+                    " uT RMS (" + samples(d.rows) + "); a world-fixed dipole at " + axes(d.position_m, 1.0) +
+                    " m, moment " + axes(d.moment_Am2, 1.0) + " A m^2 (closest approach " +
+                    formatNumber("%.3g", d.closest_distance_m.value) + " m) leaves " +
+                    formatNumber("%.3g", d.residual_rms_after_uT.value) + " uT RMS: " +
+                    (kept ? "the magnet (it removes at least half of the residual's power; the environment's field has\n"
+                            "# the fit's constant added)\n"
+                          : "not a magnet (it removes less than half of the residual's power), left out\n");
+  sim::DipoleDisturbance magnet;
+  magnet.end_s = profile.duration_s;
+  magnet.position_W_m = d.position_W_m;
+  magnet.moment_W_Am2 = d.moment_W_Am2;
+  std::string item;
+  YamlWriter writer(item, 2, true);
+  writer.line("type", sim::DipoleDisturbance::kType, "");
+  magnet.visit(writer);
+  if (kept) return out + "disturbances:\n" + item;
+  out += "# disturbances:\n";
+  for (std::size_t from = 0; from < item.size();) {
+    const std::size_t to = item.find('\n', from);
+    out += "# " + item.substr(from, to - from + 1);
+    from = to + 1;
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string deviceProfileYaml(const twin::DeviceProfile& profile, const std::string& source) {
@@ -148,6 +180,7 @@ std::string deviceProfileYaml(const twin::DeviceProfile& profile, const std::str
                     "# Rest segments:";
   for (const auto& r : profile.noise.rests) out += " rows " + std::to_string(r.first + 1) + "-" + std::to_string(r.last + 1);
   out += "\n# Each value: identified figure, +- its 1-sigma uncertainty, and the samples it came from.\n";
+
   sim::SensorParams sensor = profile.sensor;
   sim::Environment environment = profile.environment;
   ProfileWriter top(out, 0, "", notes);
@@ -160,6 +193,7 @@ std::string deviceProfileYaml(const twin::DeviceProfile& profile, const std::str
     alignment.time_offset_s = profile.alignment->time_offset_s.value;
     top.group("alignment", alignment);
   }
+  if (profile.dipole) out += dipoleYaml(profile);
   return out;
 }
 
@@ -174,6 +208,7 @@ LoadedProfile loadDeviceProfile(const std::filesystem::path& path) {
   top.group("environment", out.environment);
   out.has_alignment = root["alignment"].IsDefined();
   top.group("alignment", out.alignment);
+  readDisturbanceList(top, file, out.environment, out.disturbances, errors);
   top.reportUnknownKeys();
   if (!errors.empty()) throw InputError(errors);
   return out;

@@ -38,13 +38,28 @@ class ScenarioParser {
     }
     checkTimingAgainstSampleRate(top, s);
     readMotion(top, s);
-    readDisturbances(top, s);
+    readDisturbances(top, s.environment, s.disturbances);
     s.estimators = readEstimatorList(top, file_, errors_);
     for (EstimatorSpec& spec : s.estimators) spec.applyEnvironment(s.environment.known());
     top.reportUnknownKeys();
     if (!errors_.empty()) throw InputError(errors_);
     return s;
   }
+
+  /// Optional: absent or [] is the undisturbed Earth field. Needs the environment read first.
+  void readDisturbances(YamlReader& top, const sim::Environment& environment,
+                        std::vector<sim::MagDisturbance>& disturbances) {
+    const YAML::Node* list = top.take("disturbances");
+    if (list == nullptr || (list->IsSequence() && list->size() == 0)) return;
+    const std::size_t before = errors_.size();
+    readList(*list, "disturbances", disturbances);
+    if (errors_.size() != before) return;  // cross-item rules only on a well-formed list
+    std::vector<std::string> problems;
+    sim::validateDisturbances(disturbances, environment, "disturbances", problems);
+    for (const auto& p : problems) errors_.push_back(locate(file_, list->Mark()) + p);
+  }
+
+  const std::vector<std::string>& errors() const { return errors_; }
 
  private:
   /// The sensor timing rules that need the sample rate, which another group holds; checked here
@@ -135,18 +150,6 @@ class ScenarioParser {
     }
   }
 
-  /// Optional: absent or [] is the undisturbed Earth field. Needs the environment read first.
-  void readDisturbances(YamlReader& top, Scenario& s) {
-    const YAML::Node* list = top.take("disturbances");
-    if (list == nullptr || (list->IsSequence() && list->size() == 0)) return;
-    const std::size_t before = errors_.size();
-    readList(*list, "disturbances", s.disturbances);
-    if (errors_.size() != before) return;  // cross-item rules only on a well-formed list
-    std::vector<std::string> problems;
-    sim::validateDisturbances(s.disturbances, s.environment, "disturbances", problems);
-    for (const auto& p : problems) errors_.push_back(locate(file_, list->Mark()) + p);
-  }
-
   std::string file_;
   std::vector<std::string> errors_;
 };
@@ -188,6 +191,13 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& file) {
 }
 
 Scenario parseScenario(const YAML::Node& root, const std::string& file) { return ScenarioParser(file).parse(root); }
+
+void readDisturbanceList(YamlReader& top, const std::string& file, const sim::Environment& environment,
+                         std::vector<sim::MagDisturbance>& disturbances, std::vector<std::string>& errors) {
+  ScenarioParser parser(file);
+  parser.readDisturbances(top, environment, disturbances);
+  errors.insert(errors.end(), parser.errors().begin(), parser.errors().end());
+}
 
 std::string handlingText(const Scenario& scenario) {
   Scenario s = scenario;  // visit() is non-const

@@ -19,6 +19,7 @@ LoadedProfile loadedProfileOf(const twin::DeviceProfile& p) {
   LoadedProfile out;
   out.sensor = p.sensor;
   out.environment = p.environment;
+  out.disturbances = p.disturbances;
   if (p.alignment) {
     out.has_alignment = true;
     out.alignment.lever_arm = p.alignment->lever_arm_S_m;
@@ -28,9 +29,9 @@ LoadedProfile loadedProfileOf(const twin::DeviceProfile& p) {
   return out;
 }
 
-/// The twin's stream in the real log's shape: its readings, its truth as the reference on the
-/// rows where the real log has one, every row's step the nominal one.
-RecordedLog twinLog(const RecordedLog& log, const Measurement& m) {
+/// The twin's stream in the real log's shape: its readings, the reference its motion would have
+/// given on the rows where the real log has one, every row's step the nominal one.
+RecordedLog twinLog(const RecordedLog& log, const Measurement& m, const twin::RecordedReference& reference) {
   RecordedLog out;
   out.path = log.path;
   out.layout = log.layout;
@@ -45,8 +46,8 @@ RecordedLog twinLog(const RecordedLog& log, const Measurement& m) {
   out.p_ref_W.resize(m.truth.size());
   for (std::size_t k = 0; k < m.truth.size(); ++k) {
     const bool real_has = log.q_ref_WB[k].coeffs().allFinite();
-    out.q_ref_WB[k] = real_has ? m.truth[k].q_WB : Eigen::Quaterniond(nan, nan, nan, nan);
-    out.p_ref_W[k] = m.truth[k].p_W;
+    out.q_ref_WB[k] = real_has ? reference.q_WM[k] : Eigen::Quaterniond(nan, nan, nan, nan);
+    out.p_ref_W[k] = reference.p_W[k];
   }
   return out;
 }
@@ -64,6 +65,7 @@ Scenario twinScenario(const RecordedLog& log, const LoadedProfile& profile) {
   s.simulation.physics_dt_s = 1.0 / (steps * s.simulation.sample_rate_hz);
   s.environment = profile.environment;
   s.sensor = profile.sensor;
+  s.disturbances = profile.disturbances;
   sim::RecordedPhase phase;
   phase.file = log.path.string();
   phase.poses = std::make_shared<const sim::RecordedPoses>(recordedPoses(log));
@@ -113,6 +115,8 @@ TwinTrial runTwin(const RecordedLog& log, const ReplayConfig& config, const Load
                              " truth samples for " + std::to_string(log.rows()) + " rows");
   }
   const TruthStream truth = truthOnHandling(handling, scenario);
+  const twin::RecordedReference reference = twin::referenceAsRecorded(
+      truth, trial.profile.has_alignment ? trial.profile.alignment : sim::RecordedAlignment{});
   std::vector<RecordedLog> twins(static_cast<std::size_t>(seeds));
   for (int i = 0; i < seeds; ++i) {
     scenario.sensor_seed = static_cast<std::uint64_t>(i + 1);
@@ -120,7 +124,7 @@ TwinTrial runTwin(const RecordedLog& log, const ReplayConfig& config, const Load
     if (m.imu.size() != log.rows()) {
       throw InputError(log.path.string() + ": the profile drops samples; a twin needs one per row");
     }
-    twins[static_cast<std::size_t>(i)] = twinLog(log, m);
+    twins[static_cast<std::size_t>(i)] = twinLog(log, m, reference);
   }
   trial.residuals = twin::truthResiduals(log.imu, truth, twin::comparableRows(poses, log.movement, 0.1),
                                          trial.profile.sensor.gyro.turn_on_bias, trial.profile.sensor.accel.bias);

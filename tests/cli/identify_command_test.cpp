@@ -4,8 +4,10 @@
 
 #include <filesystem>
 #include <string>
+#include <variant>
 
 #include "imubench/app/device_profile_yaml.hpp"
+#include "imubench/app/errors.hpp"
 #include "log_test_support.hpp"
 #include "test_support.hpp"
 
@@ -36,6 +38,30 @@ TEST(IdentifyCommand, WritesAProfileInTheScenariosSchemaThatReadsBack) {
   EXPECT_EQ(again.code, 2);
   EXPECT_NE(again.err.find("exists (use --force"), std::string::npos) << again.err;
   EXPECT_EQ(readFile(dir / "p.yaml"), yaml);
+}
+
+TEST(IdentifyCommand, AProfilesMagnetReadsBackAsTheScenariosDisturbance) {
+  const fs::path dir = scratchDir();
+  const CliResult r = cli({"identify", excerptPath().string(), "--rest", kRest, "--out", (dir / "p.yaml").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string yaml = readFile(dir / "p.yaml");
+  ASSERT_NE(yaml.find("a world-fixed dipole at"), std::string::npos) << yaml;
+  const std::string magnet =
+      "disturbances:\n  - {type: dipole, start_s: 0, end_s: 20, position_m: [0.1, -0.5, 1.2], moment_Am2: [0, 0, 0.01]}\n";
+  writeFile(dir / "magnet.yaml", yaml + magnet);
+  const LoadedProfile p = loadDeviceProfile(dir / "magnet.yaml");
+  ASSERT_EQ(p.disturbances.size(), 1u);
+  const auto& dipole = std::get<sim::DipoleDisturbance>(p.disturbances[0]);
+  EXPECT_DOUBLE_EQ(dipole.moment_W_Am2.z(), 0.01);
+  EXPECT_DOUBLE_EQ(dipole.end_s, 20.0);
+  writeFile(dir / "bad.yaml", yaml + "disturbances:\n  - {type: magnet}\n");
+  try {
+    loadDeviceProfile(dir / "bad.yaml");
+    ADD_FAILURE() << "a profile with an unknown disturbance type was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.yaml:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("must be one of"), std::string::npos) << e.what();
+  }
 }
 
 TEST(IdentifyCommand, WithoutARestOrAReferenceSaysWhat) {

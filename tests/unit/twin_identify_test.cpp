@@ -208,6 +208,41 @@ TEST(ReferenceAlignment, FindsTheClockOffsetTheRotationAndTheLeverArm) {
   EXPECT_FALSE(aligned.q_WS[3050].coeffs().allFinite());
 }
 
+TEST(ReferenceAsRecorded, IsTheMarkersPoseOnTheReferencesClock) {
+  // hand-worked: the sensor turns about z at 1 rad/s at the origin; the marker sits 0.1 rad of yaw
+  // ahead of it and 0.02 m along its x axis, and its clock lags by 4 ms (offset -0.004 s)
+  sim::RecordedAlignment alignment;
+  alignment.rotation = Eigen::Vector3d(0.0, 0.0, 0.1);
+  alignment.lever_arm = Eigen::Vector3d(0.02, 0.0, 0.0);
+  alignment.time_offset_s = -0.004;
+  std::vector<TruthSample> truth(1000);
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    truth[k].t_s = static_cast<double>(k) * 0.01;
+    truth[k].q_WB = Eigen::AngleAxisd(truth[k].t_s, Eigen::Vector3d::UnitZ());
+  }
+  const RecordedReference ref = referenceAsRecorded(truth, alignment);
+  const double t = truth[500].t_s, seen = t + 0.004;  // row k reports the instant t_k - offset
+  const Eigen::Quaterniond expected(Eigen::AngleAxisd(seen - 0.1, Eigen::Vector3d::UnitZ()));
+  EXPECT_LT(ref.q_WM[500].angularDistance(expected), 1e-9);
+  EXPECT_LT((ref.p_W[500] - Eigen::Vector3d(-0.02 * std::cos(seen), -0.02 * std::sin(seen), 0.0)).norm(), 1e-9);
+  // beyond the truth's end the last sample is held
+  EXPECT_LT(ref.q_WM.back().angularDistance(Eigen::Quaterniond(Eigen::AngleAxisd(truth.back().t_s - 0.1, Eigen::Vector3d::UnitZ()))), 1e-9);
+  // and it inverts alignedReference: the aligned reference of what was recorded is the truth
+  sim::RecordedPoses poses;
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    poses.t_s.push_back(truth[k].t_s);
+    poses.q_WM.push_back(ref.q_WM[k]);
+    poses.p_W.push_back(ref.p_W[k]);
+  }
+  ReferenceAlignment fitted;
+  fitted.rotation_MS = alignment.rotation;
+  fitted.lever_arm_S_m = alignment.lever_arm;
+  fitted.time_offset_s.value = alignment.time_offset_s;
+  const AlignedReference back = alignedReference(poses, fitted);
+  EXPECT_LT(back.q_WS[500].angularDistance(truth[500].q_WB), 1e-3);
+  EXPECT_LT(back.p_S_W[500].norm(), 1e-3);
+}
+
 TEST(DipoleFit, FindsTheMagnetsPositionAndMomentFromTheResidualField) {
   const Eigen::Vector3d x(0.1, -0.05, 0.9), mu(0.2, -0.1, 0.3), c(1.0, -2.0, 0.5);
   std::mt19937_64 rng(9);
@@ -222,6 +257,11 @@ TEST(DipoleFit, FindsTheMagnetsPositionAndMomentFromTheResidualField) {
   EXPECT_LT((fit.moment_W_Am2 - mu).norm(), 0.02);
   EXPECT_NEAR(fit.residual_rms_after_uT.value, 0.3 * std::sqrt(3.0), 0.05);
   EXPECT_GT(fit.residual_rms_before_uT.value, 3.0 * fit.residual_rms_after_uT.value);
+  EXPECT_TRUE(explainsTheResidual(fit));
+  // a residual of noise alone: the best dipole is no magnet
+  std::vector<Eigen::Vector3d> noise;
+  for (std::size_t k = 0; k < p.size(); ++k) noise.push_back(gaussian(rng, 0.8));
+  EXPECT_FALSE(explainsTheResidual(fitDipole(noise, p)));
   EXPECT_THROW(fitDipole(std::span(r).first(20), std::span(p).first(20)), std::invalid_argument);
 }
 

@@ -35,6 +35,7 @@ DeviceProfile identifyDevice(std::span<const ImuSample> imu, double dt_s, std::v
                              const IdentifyParams& params) {
   if (rests.empty()) rests = findRestSegments(imu, dt_s, params.rest);
   DeviceProfile out;
+  out.duration_s = imu.empty() ? 0.0 : imu.back().t_s - imu.front().t_s;
   out.noise = identifyNoise(imu, dt_s, rests);
   const NoiseProfile& n = out.noise;
 
@@ -66,6 +67,24 @@ DeviceProfile identifyDevice(std::span<const ImuSample> imu, double dt_s, std::v
   out.environment.field_magnitude_uT = out.mag_fit->field_norm_uT.value;
   out.environment.inclination = out.mag_fit->inclination_rad.value;
   out.environment.declination = out.mag_fit->declination_rad.value;
+  try {
+    out.dipole = fitDipole(residualField_W(imu, aligned.q_WS, *out.mag_fit), aligned.p_S_W);
+  } catch (const std::invalid_argument&) {
+    return out;  // too few fresh readings with a reference: no dipole
+  }
+  if (explainsTheResidual(*out.dipole)) {
+    sim::DipoleDisturbance magnet;
+    magnet.start_s = 0.0;
+    magnet.end_s = out.duration_s;
+    magnet.position_W_m = out.dipole->position_W_m;
+    magnet.moment_W_Am2 = out.dipole->moment_W_Am2;
+    out.disturbances.push_back(magnet);
+    // the iron fit's Earth field took up the magnet's mean: the dipole fit's constant is its part
+    const Eigen::Vector3d e = out.mag_fit->field_W_uT + out.dipole->offset_W_uT;
+    out.environment.field_magnitude_uT = e.norm();
+    out.environment.inclination = inclinationOf(e);
+    out.environment.declination = declinationOf(e);
+  }
   return out;
 }
 

@@ -12,6 +12,7 @@ namespace imubench::twin {
 namespace {
 
 constexpr double kMu0Over4Pi_uT = 0.1;  // mu0 / (4 pi) in uT m^3 / (A m^2)
+constexpr std::size_t kSearchRows = 2000;
 
 /// d(p) = G(p - x) mu
 Eigen::Matrix3d dipoleMatrix(const Eigen::Vector3d& r) {
@@ -109,6 +110,11 @@ Eigen::Vector3d bestPosition(const Rows& rows, const std::vector<Eigen::Vector3d
 
 }  // namespace
 
+bool explainsTheResidual(const DipoleFit& fit) {
+  const double before = fit.residual_rms_before_uT.value, after = fit.residual_rms_after_uT.value;
+  return std::isfinite(after) && after * after <= 0.5 * before * before;
+}
+
 Eigen::Vector3d dipoleField(const Eigen::Vector3d& position_W, const Eigen::Vector3d& moment_W, const Eigen::Vector3d& p_W) {
   return dipoleMatrix(p_W - position_W) * moment_W;
 }
@@ -124,6 +130,18 @@ DipoleFit fitDipole(std::span<const Eigen::Vector3d> residual_W, std::span<const
   if (rows.r.size() < 50) {
     throw std::invalid_argument("only " + std::to_string(rows.r.size()) + " rows with a residual field and a position");
   }
+  // the search on at most kSearchRows rows evenly spread in time (the field changes with the
+  // motion, far slower than the readings come): the cost of the fit independent of the log's length
+  const Rows all = rows;
+  if (rows.r.size() > kSearchRows) {
+    const std::size_t stride = (rows.r.size() + kSearchRows - 1) / kSearchRows;
+    Rows thinned;
+    for (std::size_t k = 0; k < rows.r.size(); k += stride) {
+      thinned.r.push_back(rows.r[k]);
+      thinned.p.push_back(rows.p[k]);
+    }
+    rows = std::move(thinned);
+  }
   // starts: around the sensor position where the residual is largest, on all sides
   std::size_t peak = 0;
   for (std::size_t k = 0; k < rows.r.size(); ++k) {
@@ -136,21 +154,21 @@ DipoleFit fitDipole(std::span<const Eigen::Vector3d> residual_W, std::span<const
     }
   }
   DipoleFit out;
-  out.rows = rows.r.size();
+  out.rows = all.r.size();
   out.position_W_m = bestPosition(rows, starts);
-  const Linear linear = solveAt(rows, out.position_W_m);
+  const Linear linear = solveAt(all, out.position_W_m);
   out.moment_W_Am2 = linear.moment;
   out.offset_W_uT = linear.offset;
   double before = 0.0, after = 0.0, closest = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < rows.r.size(); ++k) {
-    before += rows.r[k].squaredNorm();
-    after += (rows.r[k] - dipoleField(out.position_W_m, out.moment_W_Am2, rows.p[k]) - out.offset_W_uT).squaredNorm();
-    closest = std::min(closest, (rows.p[k] - out.position_W_m).norm());
+  for (std::size_t k = 0; k < all.r.size(); ++k) {
+    before += all.r[k].squaredNorm();
+    after += (all.r[k] - dipoleField(out.position_W_m, out.moment_W_Am2, all.p[k]) - out.offset_W_uT).squaredNorm();
+    closest = std::min(closest, (all.p[k] - out.position_W_m).norm());
   }
-  const double n = static_cast<double>(rows.r.size());
-  out.residual_rms_before_uT = {std::sqrt(before / n), 0.0, rows.r.size()};
-  out.residual_rms_after_uT = {std::sqrt(after / n), 0.0, rows.r.size()};
-  out.closest_distance_m = {closest, 0.0, rows.r.size()};
+  const double n = static_cast<double>(all.r.size());
+  out.residual_rms_before_uT = {std::sqrt(before / n), 0.0, all.r.size()};
+  out.residual_rms_after_uT = {std::sqrt(after / n), 0.0, all.r.size()};
+  out.closest_distance_m = {closest, 0.0, all.r.size()};
 
   // jackknife: refit without each block, started from the full fit
   std::vector<Eigen::Vector3d> positions, moments;
@@ -176,8 +194,8 @@ DipoleFit fitDipole(std::span<const Eigen::Vector3d> residual_W, std::span<const
       vp += std::pow(positions[b][i] - mp, 2);
       vm += std::pow(moments[b][i] - mm, 2);
     }
-    out.position_m[i] = {out.position_W_m[i], std::sqrt(factor * vp), rows.r.size()};
-    out.moment_Am2[i] = {out.moment_W_Am2[i], std::sqrt(factor * vm), rows.r.size()};
+    out.position_m[i] = {out.position_W_m[i], std::sqrt(factor * vp), all.r.size()};
+    out.moment_Am2[i] = {out.moment_W_Am2[i], std::sqrt(factor * vm), all.r.size()};
   }
   return out;
 }

@@ -98,10 +98,10 @@ Solution trimmedSolve(std::vector<Reading> readings, const MagFitParams& p, std:
   return s;
 }
 
+}  // namespace
+
 double inclinationOf(const Eigen::Vector3d& e) { return std::asin(std::clamp(-e.z() / e.norm(), -1.0, 1.0)); }
 double declinationOf(const Eigen::Vector3d& e) { return std::atan2(e.x(), e.y()); }
-
-}  // namespace
 
 MagReferenceFit fitMagAgainstReference(std::span<const ImuSample> imu, std::span<const Eigen::Quaterniond> q_WS,
                                        std::span<const std::uint8_t> use, const MagFitParams& params) {

@@ -149,6 +149,29 @@ AlignedReference alignedReference(const sim::RecordedPoses& poses, const Referen
   return out;
 }
 
+RecordedReference referenceAsRecorded(std::span<const TruthSample> truth, const sim::RecordedAlignment& alignment) {
+  const double angle = alignment.rotation.norm();
+  const Eigen::Quaterniond q_MS = angle > 0.0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, alignment.rotation / angle))
+                                              : Eigen::Quaterniond::Identity();
+  RecordedReference out;
+  out.q_WM.resize(truth.size());
+  out.p_W.resize(truth.size());
+  if (truth.empty()) return out;
+  std::size_t j = 0;  // truth[j].t_s <= t < truth[j + 1].t_s; t rises with k
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    const double t = std::clamp(truth[k].t_s - alignment.time_offset_s, truth.front().t_s, truth.back().t_s);
+    while (j + 2 < truth.size() && truth[j + 1].t_s <= t) ++j;
+    while (j > 0 && truth[j].t_s > t) --j;
+    const TruthSample& a = truth[j];
+    const TruthSample& b = truth[std::min(j + 1, truth.size() - 1)];
+    const double u = b.t_s > a.t_s ? std::clamp((t - a.t_s) / (b.t_s - a.t_s), 0.0, 1.0) : 0.0;
+    const Eigen::Quaterniond q_WS = a.q_WB.slerp(u, b.q_WB);
+    out.q_WM[k] = q_WS * q_MS.conjugate();
+    out.p_W[k] = (1.0 - u) * a.p_W + u * b.p_W - q_WS * alignment.lever_arm;
+  }
+  return out;
+}
+
 std::vector<std::uint8_t> comparableRows(const sim::RecordedPoses& poses, std::span<const std::uint8_t> movement,
                                          double margin_s) {
   const std::size_t n = poses.t_s.size();

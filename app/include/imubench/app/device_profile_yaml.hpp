@@ -3,11 +3,14 @@
 //   sensor:       the scenario's `sensor:` schema, only the identified keys (paste it into a scenario)
 //   environment:  the scenario's `environment:` schema
 //   alignment:    the `alignment:` group of a `recorded` motion (with a reference)
+//   disturbances: the scenario's list: a magnet fitted to the residual field (with a reference;
+//                 written commented out where it does not explain it)
 // Each identified value carries a comment with its uncertainty (1 sigma), the samples it came
 // from and, for the per-sensor figures the schema holds once, the per-axis values.
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "imubench/sim/environment.hpp"
 #include "imubench/sim/motion/recorded.hpp"
@@ -25,6 +28,7 @@ struct LoadedProfile {
   sim::Environment environment;
   sim::RecordedAlignment alignment;
   bool has_alignment = false;
+  std::vector<sim::MagDisturbance> disturbances;
 };
 
 /// Reads a profile file strictly (unknown keys, bad values: InputError naming file:line:col).

@@ -87,6 +87,12 @@ Scenario parseScenario(const std::string& yaml_text, const std::string& file);
 /// The same from a parsed YAML tree (a scenario inline in another file, or derived from one).
 Scenario parseScenario(const YAML::Node& root, const std::string& file);
 
+class YamlReader;
+/// The optional `disturbances:` list of top's map (a scenario's, or a device profile's), read and
+/// checked against environment as a scenario's; problems appended to errors (file:line:col).
+void readDisturbanceList(YamlReader& top, const std::string& file, const sim::Environment& environment,
+                         std::vector<sim::MagDisturbance>& disturbances, std::vector<std::string>& errors);
+
 /// What the simulated handling depends on (simulation, gravity, motion, handling seed) as text:
 /// scenarios with equal texts have the same MuJoCo truth before the field and the disturbances.
 std::string handlingText(const Scenario& scenario);

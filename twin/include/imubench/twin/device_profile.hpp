@@ -8,7 +8,8 @@
 // and that rate; a Gauss-Markov bias where the Allan deviation of the longest rest shows its hump (every axis).
 // With a reference orientation (reference_alignment.hpp, mag_reference_fit.hpp): the
 // accelerometer bias of the lever-arm fit, the magnetometer's W and V, and the Earth field's
-// magnitude, inclination and declination in the reference's world frame. Without one the field
+// magnitude, inclination and declination in the reference's world frame, and a world-fixed
+// dipole fitted to what the iron fit leaves (dipole_fit.hpp), a magnet near the path. Without one the field
 // is the first rest's uncalibrated mean (magnitude and inclination, declination 0) and the
 // magnetometer is left uncalibrated (W = I, V = 0). Gravity stays 9.81 m/s^2 (the accelerometer's
 // own norm at rest is reported beside it: its scale error is not gravity).
@@ -19,8 +20,10 @@
 
 #include "imubench/core/streams.hpp"
 #include "imubench/sim/environment.hpp"
+#include "imubench/sim/mag_disturbance.hpp"
 #include "imubench/sim/motion/recorded.hpp"
 #include "imubench/sim/sensor_model.hpp"
+#include "imubench/twin/dipole_fit.hpp"
 #include "imubench/twin/mag_reference_fit.hpp"
 #include "imubench/twin/noise_profile.hpp"
 #include "imubench/twin/reference_alignment.hpp"
@@ -29,11 +32,16 @@
 namespace imubench::twin {
 
 struct DeviceProfile {
+  double duration_s = 0.0;                      ///< of the log
   NoiseProfile noise;
   std::optional<ReferenceAlignment> alignment;  ///< with a reference
   std::optional<MagReferenceFit> mag_fit;       ///< with a reference
+  std::optional<DipoleFit> dipole;              ///< with a reference: a magnet in the residual field
   sim::SensorParams sensor;                     ///< the profile, `sensor:`
   sim::Environment environment;                 ///< `environment:`
+  /// `disturbances:`: the dipole over the whole log where it explains the residual field
+  /// (explainsTheResidual; the environment's field then has the fit's constant added)
+  std::vector<sim::MagDisturbance> disturbances;
 };
 
 struct IdentifyParams {

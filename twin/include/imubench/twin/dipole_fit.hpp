@@ -7,7 +7,8 @@
 // (the form of sim/mag_disturbance.hpp) plus a constant c (what the Earth-field fit absorbed of
 // the magnet's mean field). For a given position x the model is linear in (mu, c): solved by
 // least squares, so only x is searched (Nelder-Mead from starts around the sensor position of the
-// largest residual). Uncertainty: jackknife over `blocks` consecutive blocks of the rows.
+// largest residual) on at most 2,000 rows evenly spread in time, the moment and offset then solved
+// on all. Uncertainty: jackknife over `blocks` consecutive blocks of the searched rows.
 
 #include <Eigen/Core>
 #include <span>
@@ -31,6 +32,11 @@ struct DipoleFit {
 /// Fits the rows where residual_W and p_W are finite. Throws std::invalid_argument with fewer
 /// than 50 of them.
 DipoleFit fitDipole(std::span<const Eigen::Vector3d> residual_W, std::span<const Eigen::Vector3d> p_W, int blocks = 8);
+
+/// Whether the dipole is the magnet of the trial: it removes at least half of the residual
+/// field's power (after^2 <= before^2 / 2). A dipole that explains less is fitting the reference's
+/// and the sensor's own errors (on the undisturbed BROAD trials it removes 2-17 %).
+bool explainsTheResidual(const DipoleFit& fit);
 
 /// The dipole's field at p (uT).
 Eigen::Vector3d dipoleField(const Eigen::Vector3d& position_W, const Eigen::Vector3d& moment_W, const Eigen::Vector3d& p_W);

@@ -42,6 +42,11 @@ struct MagReferenceFit {
   std::size_t kept = 0;                 ///< after the trimming
 };
 
+/// The inclination (below the horizon) and declination (east of north) of a field e in W (ENU),
+/// as sim::Environment holds them.
+double inclinationOf(const Eigen::Vector3d& e_W);
+double declinationOf(const Eigen::Vector3d& e_W);
+
 /// The fit over rows where use[k] != 0, the magnetometer is fresh and finite and q_WS[k] finite.
 /// Throws std::invalid_argument with fewer than 50 readings.
 MagReferenceFit fitMagAgainstReference(std::span<const ImuSample> imu, std::span<const Eigen::Quaterniond> q_WS,

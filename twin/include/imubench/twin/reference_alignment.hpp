@@ -59,6 +59,17 @@ struct AlignedReference {
 AlignedReference alignedReference(const sim::RecordedPoses& poses, const ReferenceAlignment& alignment,
                                   const AlignmentParams& params = {});
 
+/// The other way: what the reference system records of a sensor's true motion (a twin's truth),
+/// the marker body's pose q_WM = q_WS q_MS^-1, p_M = p_S - R_WS lever arm, on the reference's
+/// clock: row k reports the truth at t_k - time_offset (slerp and linear interpolation between
+/// the truth's samples, held beyond its ends). A twin scored against it has the reference's
+/// latency and mounting in its error, as the real log has.
+struct RecordedReference {
+  std::vector<Eigen::Quaterniond> q_WM;
+  std::vector<Eigen::Vector3d> p_W;
+};
+RecordedReference referenceAsRecorded(std::span<const TruthSample> truth, const sim::RecordedAlignment& alignment);
+
 /// Movement rows with a reference orientation and position, at least margin_s away from a row
 /// without one (bridged data is not the real motion). movement empty: every row.
 std::vector<std::uint8_t> comparableRows(const sim::RecordedPoses& poses, std::span<const std::uint8_t> movement,
