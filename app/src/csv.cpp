@@ -51,7 +51,7 @@ CsvWriter& CsvWriter::operator<<(double x) {
   if (digits > 0) {
     appendSignificant(buffer_, x, digits);
   } else {
-    appendDouble(buffer_, x);
+    appendExact(buffer_, x);
   }
   return *this;
 }

@@ -27,6 +27,39 @@ double powerOfTen(int k) { return kPowersOfTen[static_cast<std::size_t>(k - kMin
 
 }  // namespace
 
+/// Most decimals tried by appendFewDecimals().
+constexpr int kMostFewDecimals = 4;
+
+/// x as fixed text with the fewest decimals d <= kMostFewDecimals whose integer m = x 10^d gives
+/// back x as m / 10^d, if there is one (a sample time k / rate): that division and reading the text
+/// both round the same exact quotient m 10^-d, so the text reads back as x. A tenth of the
+/// instructions of std::to_chars' shortest form for every t column. False for -0 and non-finite x.
+bool appendFewDecimals(std::string& out, double x) {
+  if (!std::isfinite(x) || !(std::abs(x) < 1e15) || (x == 0.0 && std::signbit(x))) return false;
+  for (int d = 0; d <= kMostFewDecimals; ++d) {
+    const double m = x * powerOfTen(d);
+    if (m != std::floor(m) || !(std::abs(m) < 9e15) || m / powerOfTen(d) != x) continue;
+    std::array<char, 32> digits{};
+    const auto magnitude = static_cast<std::uint64_t>(std::abs(m));
+    char* end = std::to_chars(digits.data(), digits.data() + digits.size(), magnitude).ptr;
+    auto n = static_cast<int>(end - digits.data());
+    if (x < 0.0) out += '-';
+    if (n <= d) {  // 0.00ddd
+      out += "0.";
+      out.append(static_cast<std::size_t>(d - n), '0');
+      out.append(digits.data(), end);
+    } else {
+      out.append(digits.data(), digits.data() + (n - d));
+      if (d > 0) {
+        out += '.';
+        out.append(digits.data() + (n - d), end);
+      }
+    }
+    return true;
+  }
+  return false;
+}
+
 void appendDouble(std::string& out, double x) {
   if (std::isnan(x)) {
     out += "nan";
@@ -35,6 +68,10 @@ void appendDouble(std::string& out, double x) {
   std::array<char, 32> buf{};
   const auto result = std::to_chars(buf.data(), buf.data() + buf.size(), x);
   out.append(buf.data(), result.ptr);
+}
+
+void appendExact(std::string& out, double x) {
+  if (!appendFewDecimals(out, x)) appendDouble(out, x);
 }
 
 void appendSignificant(std::string& out, double x, int digits) {

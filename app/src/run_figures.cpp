@@ -104,8 +104,10 @@ void addRunFigures(const Scenario& scenario, const TruthStream& truth, const sim
                    FigureJobs& figures) {
   // shared by the Euler jobs, so 8 estimators do not copy the truth 8 times
   const auto t = std::make_shared<const std::vector<double>>(sampleTimes(truth));
-  const auto q_true = std::make_shared<std::vector<Eigen::Quaterniond>>(truth.size());
-  for (std::size_t k = 0; k < truth.size(); ++k) (*q_true)[k] = truth[k].q_WB;
+  std::vector<Eigen::Quaterniond> q_true(truth.size());
+  for (std::size_t k = 0; k < truth.size(); ++k) q_true[k] = truth[k].q_WB;
+  const auto truth_euler = std::make_shared<const std::array<eval::Series, 3>>(eval::eulerSeries(*t, q_true));
+  q_true = {};
 
   std::vector<std::string> names;
   std::vector<eval::StopDeviation> deviations;
@@ -117,8 +119,8 @@ void addRunFigures(const Scenario& scenario, const TruthStream& truth, const sim
     return eval::plotHeadingDeviation(path, names, deviations, error);
   });
   for (const auto& r : results) {
-    figures.add("euler_" + r.spec.name + ".png", [t, q_true, &r](const std::string& path, std::string* error) {
-      return eval::plotEuler(path, *t, *q_true, r.q_WB, r.spec.name, error);
+    figures.add("euler_" + r.spec.name + ".png", [t, truth_euler, &r](const std::string& path, std::string* error) {
+      return eval::plotEuler(path, *truth_euler, *t, r.q_WB, r.spec.name, error);
     });
   }
   figures.add("heading_error.png", signedHeadingErrorFigure(results, *t));

@@ -66,17 +66,33 @@ bool plotHeadingDeviation(const std::string& path, std::span<const std::string> 
   return writePlotPng(f, path, error);
 }
 
+std::array<Series, 3> eulerSeries(std::span<const double> t_s, std::span<const Eigen::Quaterniond> q_WB) {
+  const std::size_t n = std::min(t_s.size(), q_WB.size());
+  std::array<std::vector<double>, 3> deg;
+  for (auto& d : deg) d.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d e = eulerZyxRad(q_WB[i]) * kRadToDeg;
+    for (std::size_t k = 0; k < 3; ++k) deg[k].push_back(e[static_cast<Eigen::Index>(k)]);
+  }
+  std::array<Series, 3> out;
+  for (std::size_t k = 0; k < 3; ++k) {
+    out[k].x.assign(t_s.begin(), t_s.begin() + static_cast<std::ptrdiff_t>(n));
+    out[k].y = breakAtWraps(std::exchange(deg[k], {}), out[k].x);
+    decimateForPlot(out[k]);
+  }
+  return out;
+}
+
 bool plotEuler(const std::string& path, std::span<const double> t_s, std::span<const Eigen::Quaterniond> q_true,
                std::span<const Eigen::Quaterniond> q_est, const std::string& estimator_name, std::string* error) {
   const std::size_t n = std::min({t_s.size(), q_true.size(), q_est.size()});
-  std::array<std::vector<double>, 3> truth_deg, est_deg;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d et = eulerZyxRad(q_true[i]) * kRadToDeg, ee = eulerZyxRad(q_est[i]) * kRadToDeg;
-    for (int k = 0; k < 3; ++k) {
-      truth_deg[static_cast<std::size_t>(k)].push_back(et[k]);
-      est_deg[static_cast<std::size_t>(k)].push_back(ee[k]);
-    }
-  }
+  return plotEuler(path, eulerSeries(t_s.first(n), q_true.first(n)), t_s.first(n), q_est.first(n), estimator_name,
+                   error);
+}
+
+bool plotEuler(const std::string& path, const std::array<Series, 3>& truth_deg, std::span<const double> t_s,
+               std::span<const Eigen::Quaterniond> q_est, const std::string& estimator_name, std::string* error) {
+  std::array<Series, 3> est_deg = eulerSeries(t_s, q_est);
   static constexpr std::array<const char*, 3> kAxis{"roll", "pitch", "yaw"};
   Figure f;
   f.title = "Euler angles (ZYX) of " + estimator_name + " vs truth";
@@ -91,19 +107,13 @@ bool plotEuler(const std::string& path, std::span<const double> t_s, std::span<c
       p.y_max = 185.0;
     }
     // the truth goes on top as a thin dark line, so an estimate right on it still shows both
-    Series est, truth;
+    Series est = std::move(est_deg[k]), truth = truth_deg[k];
     est.name = estimator_name;
     est.color = seriesColor(0);
     est.line_width_px = 3;
     truth.name = "truth";
     truth.color = kTruthColor;
     truth.line_width_px = 1;
-    truth.x.assign(t_s.begin(), t_s.begin() + static_cast<std::ptrdiff_t>(n));
-    est.x = truth.x;
-    truth.y = breakAtWraps(std::exchange(truth_deg[k], {}), truth.x);
-    est.y = breakAtWraps(std::exchange(est_deg[k], {}), est.x);
-    decimateForPlot(truth);
-    decimateForPlot(est);
     p.series.push_back(std::move(est));
     p.series.push_back(std::move(truth));
     f.panels.push_back(std::move(p));

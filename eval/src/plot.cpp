@@ -188,11 +188,40 @@ struct Mapping {
   }
 };
 
+/// [decision] A dense piece (many samples per pixel column) as one filled bar per pixel column,
+/// from its lowest to its highest sample and reaching back to the previous column's last one so
+/// that the bars join: the pixels its polyline would cover, without anti-aliasing (a thick line one
+/// pixel wider, as it looks anti-aliased). A thick
+/// anti-aliased polyline fills a polygon and round joins per segment, three segments a column:
+/// 2.7 G instructions of the default run's 24 G, nearly all of it on dense pieces (callgrind).
+void drawColumnBars(cv::Mat& area_img, const Mapping& map, const PolylineRun& run, const cv::Scalar& color,
+                    int line_width_px) {
+  const int width_px = line_width_px > 1 ? line_width_px + 1 : 1;
+  double last_py = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t i = 0; i < run.x.size();) {
+    const int column = cvRound(map.toPixel(run.x[i], run.y[i]).x);
+    double lo = last_py, hi = last_py;  // NaN for the first column: min/max below skip it
+    for (; i < run.x.size(); ++i) {
+      const cv::Point2d p = map.toPixel(run.x[i], run.y[i]);
+      if (cvRound(p.x) != column) break;
+      lo = std::fmin(lo, p.y);
+      hi = std::fmax(hi, p.y);
+      last_py = p.y;
+    }
+    cv::rectangle(area_img, cv::Point(column - (width_px - 1) / 2, cvRound(lo) - (width_px - 1) / 2),
+                  cv::Point(column + width_px / 2, cvRound(hi) + width_px / 2), color, cv::FILLED, cv::LINE_8);
+  }
+}
+
 void drawSeries(cv::Mat& area_img, const Mapping& map, const Series& s, const cv::Scalar& color) {
   const std::size_t n = std::min(s.x.size(), s.y.size());
   const std::span<const double> x(s.x.data(), n), y(s.y.data(), n);
   if (s.style != SeriesStyle::kMarkers) {
     for (const PolylineRun& run : decimateMinMax(x, y, map.x.lo, map.x.hi, map.area.width)) {
+      if (run.reduced) {
+        drawColumnBars(area_img, map, run, color, std::max(1, s.line_width_px));
+        continue;
+      }
       std::vector<cv::Point> pts;
       pts.reserve(run.x.size());
       for (std::size_t i = 0; i < run.x.size(); ++i) pts.push_back(map.fixed(run.x[i], run.y[i]));
@@ -387,6 +416,7 @@ std::vector<PolylineRun> decimateMinMax(std::span<const double> x, std::span<con
       run.x.assign(x.begin() + static_cast<std::ptrdiff_t>(i), x.begin() + static_cast<std::ptrdiff_t>(end));
       run.y.assign(y.begin() + static_cast<std::ptrdiff_t>(i), y.begin() + static_cast<std::ptrdiff_t>(end));
     } else {
+      run.reduced = true;
       // one bucket = consecutive samples in one pixel column
       for (std::size_t b = i; b < end;) {
         const long long col = column(x[b]);

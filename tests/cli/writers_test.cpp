@@ -41,6 +41,32 @@ TEST(Format, ShortestRoundTrip) {
   EXPECT_EQ(back, 2000.0);
 }
 
+std::string exact(double x) {
+  std::string s;
+  appendExact(s, x);
+  return s;
+}
+
+TEST(Format, ExactTextOfSampleTimesIsFixedAndReadsBack) {
+  EXPECT_EQ(exact(670.01), "670.01");
+  EXPECT_EQ(exact(-0.25), "-0.25");
+  EXPECT_EQ(exact(0.0001), "0.0001");
+  EXPECT_EQ(exact(100000.0), "100000");
+  EXPECT_EQ(exact(0.0), "0");
+  EXPECT_EQ(exact(-0.0), "-0");  // not 0: the sign of zero reads back too
+  EXPECT_EQ(exact(std::numeric_limits<double>::quiet_NaN()), "nan");
+  EXPECT_EQ(exact(1.0 / 3.0), formatDouble(1.0 / 3.0));  // more decimals: the shortest round trip
+  EXPECT_EQ(exact(1e300), formatDouble(1e300));
+  for (int k = 0; k < 200000; k += 7) {  // every stamp of a 100, 285.714... and 1000 Hz run reads back
+    for (const double rate : {100.0, 2000.0 / 7.0, 1000.0}) {
+      const double t = static_cast<double>(k) / rate;
+      double back = -1.0;
+      ASSERT_TRUE(parseDouble(exact(t), back)) << exact(t);
+      ASSERT_EQ(back, t) << exact(t);
+    }
+  }
+}
+
 std::string significant(double x, int digits) {
   std::string s;
   appendSignificant(s, x, digits);

@@ -11,6 +11,10 @@ namespace imubench::app {
 /// Appends the shortest decimal that round-trips to x ("nan", "inf", "-inf" for non-finite).
 void appendDouble(std::string& out, double x);
 
+/// Appends a text that reads back to x, as appendDouble's does, in fewer instructions where x has
+/// at most 4 decimals (a sample time): fixed text then (100000 rather than 1e+05); else appendDouble's.
+void appendExact(std::string& out, double x);
+
 /// Appends x rounded to `digits` significant digits (1-15), trailing zeros dropped, in %g's
 /// layout (exponent form below 1e-4 and from 10^digits up): it reads back within half a unit of
 /// the last digit (plus a rounding of the scaling, 1e-16 relative). Whole numbers below 1e15 are

@@ -2,6 +2,7 @@
 // The report's figures, drawn with plot.hpp. Each returns false and sets *error on failure.
 
 #include <Eigen/Geometry>
+#include <array>
 #include <span>
 #include <string>
 #include <vector>
@@ -19,6 +20,15 @@ bool plotHeadingDeviation(const std::string& path, std::span<const std::string> 
 /// Like the paper's fig. 9: ZYX roll, pitch and yaw (deg) of the estimate and the truth against
 /// time (s), three panels. Yaw lines break where they wrap at +-180 deg.
 bool plotEuler(const std::string& path, std::span<const double> t_s, std::span<const Eigen::Quaterniond> q_true,
+               std::span<const Eigen::Quaterniond> q_est, const std::string& estimator_name,
+               std::string* error = nullptr);
+
+/// ZYX roll, pitch and yaw (deg) of q_WB against time (s), one series each as plotEuler draws them:
+/// broken where they wrap at +-180 deg, decimated (decimateForPlot), unnamed and unstyled.
+std::array<Series, 3> eulerSeries(std::span<const double> t_s, std::span<const Eigen::Quaterniond> q_WB);
+
+/// plotEuler with the truth's eulerSeries() given, so that many estimates share one.
+bool plotEuler(const std::string& path, const std::array<Series, 3>& truth_deg, std::span<const double> t_s,
                std::span<const Eigen::Quaterniond> q_est, const std::string& estimator_name,
                std::string* error = nullptr);
 

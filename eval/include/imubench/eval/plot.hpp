@@ -97,12 +97,13 @@ bool writeBarChartPng(const BarChart& chart, const std::string& path, std::strin
 /// One unbroken piece of a series, ready to draw.
 struct PolylineRun {
   std::vector<double> x, y;
+  bool reduced = false;  ///< dense: reduced to first, min, max and last per column
 };
 
 /// Splits (x, y) at non-finite samples; within each piece, consecutive samples that fall in the same
 /// of `columns` equal columns of [x_min, x_max] are reduced to the first, the minimum, the maximum
-/// and the last of them, in sample order. A piece with at most 4 samples per column of its own
-/// x span is kept whole.
+/// and the last of them, in sample order (marked reduced). A piece with at most 4 samples per
+/// column of its own x span is kept whole.
 std::vector<PolylineRun> decimateMinMax(std::span<const double> x, std::span<const double> y, double x_min,
                                         double x_max, int columns);
 
