@@ -36,7 +36,13 @@ class Gaussian {
     has_spare_ = true;
     return radius * std::cos(angle);
   }
-  Eigen::Vector3d normal3(double sigma) { return sigma * Eigen::Vector3d(normal(), normal(), normal()); }
+  /// The draws in sequence: the order in which a call's arguments are evaluated is unspecified
+  /// (gcc right to left, clang left to right), so Vector3d(normal(), normal(), normal()) gave other
+  /// data under clang; this is gcc's order, which the tests' tolerances were set with.
+  Eigen::Vector3d normal3(double sigma) {
+    const double z = normal(), y = normal(), x = normal();
+    return sigma * Eigen::Vector3d(x, y, z);
+  }
 
  private:
   std::mt19937 engine_;
@@ -113,8 +119,8 @@ inline MagDistortion paperDistortion(std::uint32_t seed) {
   Eigen::Matrix3d E;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) E(i, j) = rng.uniform(-0.08, 0.08);
-  const Eigen::Matrix3d R = rotationFromVector(Eigen::Vector3d(rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05),
-                                                               rng.uniform(-0.05, 0.05)));
+  const double z = rng.uniform(-0.05, 0.05), y = rng.uniform(-0.05, 0.05), x = rng.uniform(-0.05, 0.05);  // see normal3()
+  const Eigen::Matrix3d R = rotationFromVector(Eigen::Vector3d(x, y, z));
   return {R * (Eigen::Matrix3d::Identity() + E), Eigen::Vector3d(25.0, -40.0, 15.0)};
 }
 
