@@ -8,6 +8,7 @@
 #include <memory>
 #include <ostream>
 #include <stdexcept>
+#include <utility>
 
 #include "imubench/app/calibration_figures.hpp"
 #include "imubench/app/csv.hpp"
@@ -215,15 +216,15 @@ void scoreEstimator(EstimatorResult& r, const TruthStream& truth, const ImuStrea
                     const eval::CalibrationWindowParams& window) {
   std::vector<double> t(truth.size());
   std::vector<Phase> phase(truth.size());
-  std::vector<Eigen::Quaterniond> q_true(truth.size());
   for (std::size_t k = 0; k < truth.size(); ++k) {
     t[k] = truth[k].t_s;
     phase[k] = truth[k].phase;
-    q_true[k] = truth[k].q_WB;
   }
   const auto mask = eval::scoringMask(t, params.warmup_s);
-  r.attitude = eval::scoreAttitude(r.q_WB, q_true, mask);
-  r.heading_error_signed_rad = eval::signedHeadingErrors(r.q_WB, q_true);
+  eval::RunAttitudeScore attitude = eval::scoreRunAttitude(truth, r.q_WB, params.warmup_s);
+  r.attitude = attitude.all;
+  r.free_accel = attitude.free_accel;
+  r.heading_error_signed_rad = std::move(attitude.heading_signed_rad);
   r.stops = eval::stopDeviation(t, phase, r.heading_error_signed_rad, params);
   r.invalid = eval::countInvalidEstimates(r.q_WB);
   if (r.invalid.samples > 0) {
@@ -234,7 +235,6 @@ void scoreEstimator(EstimatorResult& r, const TruthStream& truth, const ImuStrea
     r.stops.valid = false;
     r.stops.note = r.invalidText();
   }
-  r.free_accel = eval::splitByFreeAcceleration(truth, r.q_WB, params.warmup_s);
 
   const auto calibrated = r.channel("mag_calibrated");
   for (std::size_t k = 0; k < calibrated.size(); ++k) {

@@ -43,41 +43,52 @@ AttitudeError attitudeError(const Eigen::Quaterniond& q_est_WB, const Eigen::Qua
   return e;
 }
 
-AttitudeMetrics scoreAttitude(std::span<const Eigen::Quaterniond> q_est,
-                              std::span<const Eigen::Quaterniond> q_true,
-                              std::span<const std::uint8_t> mask) {
-  std::size_t n = std::min(q_est.size(), q_true.size());
-  if (!mask.empty()) n = std::min(n, mask.size());
+ScoredSample scoredSample(const Eigen::Quaterniond& q_est_WB, const Eigen::Quaterniond& q_true_WB) {
+  return {attitudeError(q_est_WB, q_true_WB), hasNaN(q_true_WB), isValidEstimate(q_est_WB)};
+}
+
+void AttitudeAccumulator::add(const ScoredSample& sample) {
+  if (sample.truth_nan) {
+    ++m_.samples_skipped_nan;
+    return;
+  }
+  if (!sample.estimate_valid) ++m_.samples_invalid;
   // std::max would drop a NaN estimate; this keeps it visible
   auto peak = [](double& acc, double v) { acc = (std::isnan(v) || std::isnan(acc)) ? kNaN : std::max(acc, v); };
-  AttitudeMetrics m;
-  double sum_total = 0.0, sum_heading = 0.0, sum_inclination = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!mask.empty() && mask[i] == 0) continue;
-    if (hasNaN(q_true[i])) {
-      ++m.samples_skipped_nan;
-      continue;
-    }
-    if (!isValidEstimate(q_est[i])) ++m.samples_invalid;
-    const AttitudeError e = attitudeError(q_est[i], q_true[i]);
-    sum_total += e.total_rad * e.total_rad;
-    sum_heading += e.heading_rad * e.heading_rad;
-    sum_inclination += e.inclination_rad * e.inclination_rad;
-    peak(m.total_max_deg, e.total_rad * kRadToDeg);
-    peak(m.heading_max_deg, e.heading_rad * kRadToDeg);
-    peak(m.inclination_max_deg, e.inclination_rad * kRadToDeg);
-    ++m.samples_scored;
-  }
+  const AttitudeError& e = sample.error;
+  sum_total_ += e.total_rad * e.total_rad;
+  sum_heading_ += e.heading_rad * e.heading_rad;
+  sum_inclination_ += e.inclination_rad * e.inclination_rad;
+  peak(m_.total_max_deg, e.total_rad * kRadToDeg);
+  peak(m_.heading_max_deg, e.heading_rad * kRadToDeg);
+  peak(m_.inclination_max_deg, e.inclination_rad * kRadToDeg);
+  ++m_.samples_scored;
+}
+
+AttitudeMetrics AttitudeAccumulator::result() const {
+  AttitudeMetrics m = m_;
   if (m.samples_scored == 0) {
     m.total_rmse_deg = m.heading_rmse_deg = m.inclination_rmse_deg = kNaN;
     m.total_max_deg = m.heading_max_deg = m.inclination_max_deg = kNaN;
     return m;
   }
   const double count = static_cast<double>(m.samples_scored);
-  m.total_rmse_deg = std::sqrt(sum_total / count) * kRadToDeg;
-  m.heading_rmse_deg = std::sqrt(sum_heading / count) * kRadToDeg;
-  m.inclination_rmse_deg = std::sqrt(sum_inclination / count) * kRadToDeg;
+  m.total_rmse_deg = std::sqrt(sum_total_ / count) * kRadToDeg;
+  m.heading_rmse_deg = std::sqrt(sum_heading_ / count) * kRadToDeg;
+  m.inclination_rmse_deg = std::sqrt(sum_inclination_ / count) * kRadToDeg;
   return m;
+}
+
+AttitudeMetrics scoreAttitude(std::span<const Eigen::Quaterniond> q_est,
+                              std::span<const Eigen::Quaterniond> q_true,
+                              std::span<const std::uint8_t> mask) {
+  std::size_t n = std::min(q_est.size(), q_true.size());
+  if (!mask.empty()) n = std::min(n, mask.size());
+  AttitudeAccumulator acc;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (mask.empty() || mask[i] != 0) acc.add(scoredSample(q_est[i], q_true[i]));
+  }
+  return acc.result();
 }
 
 double headingComponentRad(const Eigen::Quaterniond& q_e) {
@@ -135,18 +146,6 @@ std::vector<std::uint8_t> scoringMask(std::span<const double> t_s, double warmup
     mask[i] = (t_s[i] - t_first >= warmup_s && moving) ? 1 : 0;
   }
   return mask;
-}
-
-std::vector<double> signedHeadingErrors(std::span<const Eigen::Quaterniond> q_est,
-                                        std::span<const Eigen::Quaterniond> q_true) {
-  const std::size_t n = std::min(q_est.size(), q_true.size());
-  std::vector<double> out(n);
-  // only the heading of q_e: a quarter of attitudeError()'s transcendental functions
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::optional<Eigen::Quaterniond> error = errorQuaternion(q_est[i], q_true[i]);
-    out[i] = error ? headingRad(*error) : kNaN;
-  }
-  return out;
 }
 
 Eigen::Vector3d eulerZyxRad(const Eigen::Quaterniond& q_WB) {

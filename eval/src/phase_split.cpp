@@ -6,25 +6,22 @@
 
 namespace imubench::eval {
 
-FreeAccelerationSplit splitByFreeAcceleration(const TruthStream& truth,
-                                              std::span<const Eigen::Quaterniond> q_est_WB, double warmup_s) {
+RunAttitudeScore scoreRunAttitude(const TruthStream& truth, std::span<const Eigen::Quaterniond> q_est_WB,
+                                  double warmup_s) {
   const std::size_t n = std::min(truth.size(), q_est_WB.size());
-  std::vector<double> t_s(n);
-  std::vector<Eigen::Quaterniond> q_true(n);
+  RunAttitudeScore score;
+  score.heading_signed_rad.resize(n);
+  AttitudeAccumulator all, inside, outside;
   for (std::size_t i = 0; i < n; ++i) {
-    t_s[i] = truth[i].t_s;
-    q_true[i] = truth[i].q_WB;
+    const ScoredSample sample = scoredSample(q_est_WB[i], truth[i].q_WB);
+    score.heading_signed_rad[i] = sample.error.heading_signed_rad;
+    if (!(truth[i].t_s - truth.front().t_s >= warmup_s)) continue;  // scoringMask()'s rule
+    all.add(sample);
+    (truth[i].phase == Phase::kFreeAcceleration ? inside : outside).add(sample);
   }
-  std::vector<std::uint8_t> inside = scoringMask(t_s, warmup_s);
-  std::vector<std::uint8_t> outside = inside;
-  for (std::size_t i = 0; i < n; ++i) {
-    const bool free = truth[i].phase == Phase::kFreeAcceleration;
-    inside[i] = static_cast<std::uint8_t>(inside[i] != 0 && free);
-    outside[i] = static_cast<std::uint8_t>(outside[i] != 0 && !free);
-  }
-  const auto q_est = q_est_WB.first(n);
-  // an all-zero mask scores nothing; scoreAttitude scores every sample only for an empty mask
-  return {scoreAttitude(q_est, q_true, inside), scoreAttitude(q_est, q_true, outside)};
+  score.all = all.result();
+  score.free_accel = {inside.result(), outside.result()};
+  return score;
 }
 
 std::vector<LabelledMetrics> scoreByLabel(std::span<const Eigen::Quaterniond> q_est,

@@ -130,7 +130,11 @@ TEST_F(ShortRun, MetricsEqualWhatTheCsvFilesGive) {
     EXPECT_NEAR(metric(json, name, "heading_rmse_deg"), std::sqrt(sum / n) * kRadToDeg, 1e-9) << name;
     // the stop deviations through the eval functions: the run's to 1e-9 (the quaternions in the
     // files carry 12 significant digits)
-    const auto stops = eval::stopDeviation(t, phase, eval::signedHeadingErrors(q_est, q_true), params);
+    std::vector<double> heading_signed_rad;
+    for (std::size_t k = 0; k < t.size(); ++k) {
+      heading_signed_rad.push_back(eval::attitudeError(q_est[k], q_true[k]).heading_signed_rad);
+    }
+    const auto stops = eval::stopDeviation(t, phase, heading_signed_rad, params);
     ASSERT_TRUE(stops.valid) << stops.note;
     EXPECT_NEAR(metric(json, name, "final_heading_deviation_deg"), stops.final_deviation_deg, 1e-9) << name;
     EXPECT_NEAR(metric(json, name, "max_abs_heading_deviation_deg"), stops.max_abs_deviation_deg, 1e-9) << name;

@@ -1,5 +1,6 @@
-// splitByFreeAcceleration(): inclination RMSE and peak inside and outside the free-acceleration
-// phases, after the warm-up, against hand-worked values; scoreByLabel() per phase label.
+// scoreRunAttitude(): inclination RMSE and peak inside and outside the free-acceleration phases,
+// after the warm-up, against hand-worked values, and its one pass against scoreAttitude() and
+// attitudeError() bit for bit; scoreByLabel() per phase label.
 
 #include <gtest/gtest.h>
 
@@ -45,7 +46,7 @@ Streams makeRun(bool with_free_acceleration) {
 
 TEST(FreeAccelerationSplit, InsideAndOutsideAfterTheWarmup) {
   const Streams run = makeRun(true);
-  const FreeAccelerationSplit split = splitByFreeAcceleration(run.truth, run.q_est, 2.0);
+  const FreeAccelerationSplit split = scoreRunAttitude(run.truth, run.q_est, 2.0).free_accel;
   // inside: 16 samples (4 .. 7.75 s), one at 4 deg, 15 at 2 deg
   EXPECT_EQ(split.inside.samples_scored, 16u);
   EXPECT_NEAR(split.inside.inclination_rmse_deg, std::sqrt((16.0 + 15.0 * 4.0) / 16.0), 1e-9);
@@ -59,7 +60,7 @@ TEST(FreeAccelerationSplit, InsideAndOutsideAfterTheWarmup) {
 
 TEST(FreeAccelerationSplit, WarmupAppliesInsideToo) {
   const Streams run = makeRun(true);
-  const FreeAccelerationSplit split = splitByFreeAcceleration(run.truth, run.q_est, 5.0);
+  const FreeAccelerationSplit split = scoreRunAttitude(run.truth, run.q_est, 5.0).free_accel;
   // inside: 12 samples (5 .. 7.75 s), the 4 deg one at t = 5 s included; outside: [8, 10] only
   EXPECT_EQ(split.inside.samples_scored, 12u);
   EXPECT_NEAR(split.inside.inclination_rmse_deg, std::sqrt((16.0 + 11.0 * 4.0) / 12.0), 1e-9);
@@ -68,7 +69,7 @@ TEST(FreeAccelerationSplit, WarmupAppliesInsideToo) {
 
 TEST(FreeAccelerationSplit, NoFreeAccelerationScoresNothingInside) {
   const Streams run = makeRun(false);
-  const FreeAccelerationSplit split = splitByFreeAcceleration(run.truth, run.q_est, 2.0);
+  const FreeAccelerationSplit split = scoreRunAttitude(run.truth, run.q_est, 2.0).free_accel;
   EXPECT_EQ(split.inside.samples_scored, 0u);
   EXPECT_TRUE(std::isnan(split.inside.inclination_rmse_deg));
   EXPECT_EQ(split.outside.samples_scored, 33u);
@@ -77,10 +78,38 @@ TEST(FreeAccelerationSplit, NoFreeAccelerationScoresNothingInside) {
 TEST(FreeAccelerationSplit, ShorterEstimateRules) {
   const Streams run = makeRun(true);
   const std::vector<Eigen::Quaterniond> first(run.q_est.begin(), run.q_est.begin() + 24);  // t < 6 s
-  const FreeAccelerationSplit split = splitByFreeAcceleration(run.truth, first, 2.0);
+  const FreeAccelerationSplit split = scoreRunAttitude(run.truth, first, 2.0).free_accel;
   EXPECT_EQ(split.inside.samples_scored, 8u);
   EXPECT_NEAR(split.inside.inclination_rmse_deg, std::sqrt((16.0 + 7.0 * 4.0) / 8.0), 1e-9);
   EXPECT_EQ(split.outside.samples_scored, 8u);
+}
+
+TEST(RunAttitudeScore, OnePassGivesTheSeparateScoresBitForBit) {
+  Streams run = makeRun(true);
+  run.q_est[30] = Eigen::Quaterniond(0.0, 0.0, 0.0, 0.0);  // an invalid estimate after the warm-up
+  run.truth[3].q_WB.w() = std::nan("");                   // a truth gap in the warm-up
+  const RunAttitudeScore score = scoreRunAttitude(run.truth, run.q_est, 2.0);
+  std::vector<double> t_s;
+  std::vector<Eigen::Quaterniond> q_true;
+  for (const TruthSample& s : run.truth) {
+    t_s.push_back(s.t_s);
+    q_true.push_back(s.q_WB);
+  }
+  const AttitudeMetrics all = scoreAttitude(run.q_est, q_true, scoringMask(t_s, 2.0));
+  EXPECT_EQ(score.all.samples_scored, all.samples_scored);
+  EXPECT_EQ(score.all.samples_invalid, 1u);
+  EXPECT_TRUE(std::isnan(score.all.total_rmse_deg));  // the invalid sample is scored, as NaN
+  run.q_est[30] = run.q_est[29];
+  const RunAttitudeScore valid = scoreRunAttitude(run.truth, run.q_est, 2.0);
+  const AttitudeMetrics expected = scoreAttitude(run.q_est, q_true, scoringMask(t_s, 2.0));
+  EXPECT_EQ(valid.all.total_rmse_deg, expected.total_rmse_deg);
+  EXPECT_EQ(valid.all.heading_rmse_deg, expected.heading_rmse_deg);
+  EXPECT_EQ(valid.all.inclination_max_deg, expected.inclination_max_deg);
+  ASSERT_EQ(valid.heading_signed_rad.size(), run.q_est.size());
+  EXPECT_TRUE(std::isnan(valid.heading_signed_rad[3]));
+  for (std::size_t i = 4; i < run.q_est.size(); ++i) {
+    EXPECT_EQ(valid.heading_signed_rad[i], attitudeError(run.q_est[i], q_true[i]).heading_signed_rad) << i;
+  }
 }
 
 TEST(ScoreByLabel, OneEntryPerLabelInOrderOfAppearance) {

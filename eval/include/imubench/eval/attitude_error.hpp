@@ -51,6 +51,26 @@ struct AttitudeMetrics {
   std::size_t samples_invalid = 0;  ///< scored samples whose estimate is invalid (isValidEstimate())
 };
 
+/// One sample as the scores see it: its error (NaN in every field when it cannot be scored) and why.
+struct ScoredSample {
+  AttitudeError error;
+  bool truth_nan = false;       ///< the truth has NaN: the sample is skipped, not scored
+  bool estimate_valid = true;   ///< isValidEstimate(): an invalid one is scored, as NaN
+};
+ScoredSample scoredSample(const Eigen::Quaterniond& q_est_WB, const Eigen::Quaterniond& q_true_WB);
+
+/// scoreAttitude()'s sums and peaks, a sample at a time, so that one pass over a run can fill
+/// several scores from each error computed once (phase_split.hpp).
+class AttitudeAccumulator {
+ public:
+  void add(const ScoredSample& sample);
+  AttitudeMetrics result() const;
+
+ private:
+  AttitudeMetrics m_;
+  double sum_total_ = 0.0, sum_heading_ = 0.0, sum_inclination_ = 0.0;  // rad^2
+};
+
 /// Scores sample i when mask[i] != 0 (an empty mask scores every sample) and the truth has no NaN.
 /// An invalid estimate is not skipped: it is counted and makes every figure NaN, so a diverged or
 /// broken filter cannot hide.
@@ -91,11 +111,6 @@ InvalidEstimates countInvalidEstimates(std::span<const Eigen::Quaterniond> q_est
 /// movement is not empty (the BROAD `movement` column). Same length as t_s.
 std::vector<std::uint8_t> scoringMask(std::span<const double> t_s, double warmup_s,
                                       std::span<const std::uint8_t> movement = {});
-
-/// Signed heading error (rad, (-pi, pi]) per sample; NaN where the truth has NaN or the estimate is
-/// invalid.
-std::vector<double> signedHeadingErrors(std::span<const Eigen::Quaterniond> q_est,
-                                        std::span<const Eigen::Quaterniond> q_true);
 
 /// ZYX Euler angles (roll about x, pitch about y, yaw about z; rad) of q_WB, the same convention as
 /// the heading: yaw in (-pi, pi], pitch in [-pi/2, pi/2], roll in (-pi, pi].

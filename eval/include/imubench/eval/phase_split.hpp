@@ -1,7 +1,9 @@
 #pragma once
 // Attitude error split by phase: inside and outside the free-acceleration phases of a simulated
 // run (evaluation.md, "Under free acceleration": there the accelerometer reads f = a - g, not -g,
-// so the inclination suffers first), and per label of a recorded log's phase column.
+// so the inclination suffers first), and per label of a recorded log's phase column. A simulated
+// run's scores come from one pass that computes each sample's error once (the error's inverse
+// trigonometric functions are most of the cost of scoring).
 
 #include <Eigen/Geometry>
 #include <span>
@@ -18,11 +20,18 @@ struct FreeAccelerationSplit {
   AttitudeMetrics outside;  ///< scored samples (t >= warmup_s) with any other label
 };
 
+/// What a simulated run scores from its attitude error, each sample's error computed once.
+struct RunAttitudeScore {
+  AttitudeMetrics all;                      ///< scoreAttitude() over the samples at t >= warmup_s
+  FreeAccelerationSplit free_accel;         ///< the same samples split by phase
+  std::vector<double> heading_signed_rad;   ///< every sample's AttitudeError::heading_signed_rad (NaN: not scorable)
+};
+
 /// q_est_WB[i] is the estimate at truth[i].t_s (the shorter stream rules). warmup_s counts from the
-/// first truth sample, as in scoringMask(). inside.samples_scored == 0 when the run has no
-/// free-acceleration sample after the warm-up (its figures are then NaN).
-FreeAccelerationSplit splitByFreeAcceleration(const TruthStream& truth,
-                                              std::span<const Eigen::Quaterniond> q_est_WB, double warmup_s);
+/// first truth sample, as in scoringMask(). free_accel.inside.samples_scored == 0 when the run has
+/// no free-acceleration sample after the warm-up (its figures are then NaN).
+RunAttitudeScore scoreRunAttitude(const TruthStream& truth, std::span<const Eigen::Quaterniond> q_est_WB,
+                                  double warmup_s);
 
 /// The attitude error over the samples of one label.
 struct LabelledMetrics {

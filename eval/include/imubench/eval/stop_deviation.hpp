@@ -74,7 +74,7 @@ struct StopDeviation {
 };
 
 /// Inputs are per sample and of equal length: time (s, increasing), phase label, and the signed
-/// heading error (rad, e.g. from signedHeadingErrors(); NaN samples are left out of the means).
+/// heading error (rad, e.g. RunAttitudeScore::heading_signed_rad; NaN samples are left out of the means).
 StopDeviation stopDeviation(std::span<const double> t_s, std::span<const Phase> phase,
                             std::span<const double> heading_error_signed_rad, const EvalParams& params);
 
