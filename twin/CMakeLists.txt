@@ -7,9 +7,11 @@ add_library(imubench_twin
   src/noise_profile.cpp
   src/reference_alignment.cpp
   src/mag_reference_fit.cpp
+  src/mag_latency.cpp
   src/hard_iron_window.cpp
   src/dipole_fit.cpp
   src/reference_noise.cpp
+  src/still_at_rest.cpp
   src/truth_residuals.cpp
   src/device_profile.cpp)
 add_library(imubench::twin ALIAS imubench_twin)

@@ -62,6 +62,13 @@ class ProfileWriter {
   YamlWriter writer_;
 };
 
+/// The magnetometer's latency against the gyro and what it does to the iron fit's residual.
+std::string magLatencyNote(const twin::MagLatency& l) {
+  return "latency against the gyro: " + withUncertainty(l.latency_s, 1.0) + " s (" + samples(l.latency_s.samples) +
+         "); the iron fit's residual " + formatNumber("%.3g", l.residual_at_zero_uT) + " uT RMS without it, " +
+         formatNumber("%.3g", l.residual_uT) + " with it";
+}
+
 std::map<std::string, std::string> profileNotes(const twin::DeviceProfile& p) {
   const twin::NoiseProfile& n = p.noise;
   std::map<std::string, std::string> notes;
@@ -91,6 +98,7 @@ std::map<std::string, std::string> profileNotes(const twin::DeviceProfile& p) {
                                          withUncertainty(n.mag_rate_hz, 1.0) + " (" +
                                          samples(n.mag_rate_hz.samples) + ")";
   }
+  if (p.sensor.timing.mag_latency_s > 0.0) notes["sensor.timing.mag_latency_s"] = magLatencyNote(*p.mag_latency);
   const auto hump = [](const twin::ChannelNoise& c) {
     std::string s = "the hump of the longest rest's Allan deviation (";
     s += formatNumber("%.1f", c.allan_duration_s);
@@ -230,6 +238,10 @@ std::string deviceProfileYaml(const twin::DeviceProfile& profile, const std::str
     alignment.rotation = profile.alignment->rotation_MS;
     alignment.time_offset_s = profile.alignment->time_offset_s.value;
     top.group("alignment", alignment);
+  }
+  if (profile.mag_latency && !(profile.sensor.timing.mag_latency_s > 0.0)) {
+    out += "# The magnetometer's " + magLatencyNote(*profile.mag_latency) +
+           ": not 2 sigma from 0, left out\n";
   }
   if (profile.hard_iron_window) out += hardIronWindowYaml(*profile.hard_iron_window);
   if (profile.dipole) out += dipoleYaml(profile);

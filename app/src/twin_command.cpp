@@ -19,7 +19,7 @@ namespace imubench::app {
 
 const char* const kTwinUsage =
     "usage: imubench twin LOG|FOLDER [--config FILE.yaml] [--profile FILE.yaml] [--seeds N] [--out DIR]\n"
-    "                     [--force] [--no-plots] [--threads N]\n"
+    "                     [--force] [--no-plots] [--diagnostics] [--threads N]\n"
     "\n"
     "A recorded trial against its simulated twin: the device identified from the log (or --profile,\n"
     "as `imubench identify` writes it), the log's reference motion driven through MuJoCo, measured by\n"
@@ -37,6 +37,8 @@ const char* const kTwinUsage =
     "  --force         replace an existing output folder (only once the new one is complete)\n"
     "  --threads N     worker threads (default: all hardware threads); results do not depend on it\n"
     "  --no-plots      skip the PNGs\n"
+    "  --diagnostics   also est_<name>_real.csv and est_<name>_twin<seed>.csv (replay's estimate and\n"
+    "                  diagnostic channels of the real log and of every twin) and twin_reference.csv\n"
     "  -h, --help      this text\n";
 
 namespace {
@@ -62,7 +64,7 @@ std::string readText(const fs::path& path) {
 int twinCommand(const std::vector<std::string>& args, std::ostream& out) {
   std::optional<std::string> input, config_path, profile_path, out_path;
   unsigned seeds = 3, threads = 0;
-  bool force = false, plots = true;
+  bool force = false, plots = true, diagnostics = false;
   for (std::size_t i = 1; i < args.size(); ++i) {
     const std::string& a = args[i];
     const auto next = [&]() -> const std::string& {
@@ -84,6 +86,8 @@ int twinCommand(const std::vector<std::string>& args, std::ostream& out) {
       out_path = next();
     } else if (a == "--force") {
       force = true;
+    } else if (a == "--diagnostics") {
+      diagnostics = true;
     } else if (a == "--no-plots") {
       plots = false;
     } else if (!a.empty() && a[0] == '-') {
@@ -118,16 +122,19 @@ int twinCommand(const std::vector<std::string>& args, std::ostream& out) {
   trials.reserve(recorded.size());
   for (const RecordedLog& log : recorded) {
     out << "twin: " << log.path.string() << " (" << seeds << " seeds)\n" << std::flush;
-    trials.push_back(runTwin(log, config, profile ? &*profile : nullptr, static_cast<int>(seeds), threads));
+    trials.push_back(runTwin(log, config, profile ? &*profile : nullptr, static_cast<int>(seeds), threads,
+                             diagnostics));
     const fs::path dir = folder ? run.dir() / trials.back().name : run.dir();
     fs::create_directories(dir);
     writeTwinTrial(dir, trials.back(), profile_text, plots, threads);
+    if (diagnostics) writeTwinDiagnostics(dir, trials.back());
     // the streams are not needed once the trial's figures are drawn
     for (TwinEstimate& e : trials.back().estimates) {
       EstimatorResult freed;
       freed.spec = e.real.result.spec;
       e.real.result = std::move(freed);
       e.first_twin = {};
+      e.later_twins.clear();
     }
     trials.back().twin_log = {};
   }

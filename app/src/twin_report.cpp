@@ -3,8 +3,10 @@
 #include <cmath>
 #include <memory>
 
+#include "imubench/app/csv.hpp"
 #include "imubench/app/figure_jobs.hpp"
 #include "imubench/app/parallel.hpp"
+#include "imubench/app/run.hpp"
 #include "imubench/app/run_folder.hpp"
 #include "imubench/core/format.hpp"
 #include "imubench/eval/attitude_error.hpp"
@@ -181,6 +183,29 @@ std::vector<std::string> writeTwinTrial(const std::filesystem::path& dir, const 
   figures.add("signals.png", std::move(signals));
   parallelFor(jobs.size(), threads, [&](std::size_t i) { jobs[i](); });
   return names;
+}
+
+void writeTwinDiagnostics(const std::filesystem::path& dir, const TwinTrial& trial) {
+  for (const TwinEstimate& e : trial.estimates) {
+    const std::string& name = e.real.result.spec.name;
+    if (e.later_twins.size() + 1 != static_cast<std::size_t>(trial.seeds)) {
+      throw std::logic_error("writeTwinDiagnostics: " + name + "'s later twins were not kept");
+    }
+    writeEstimateCsv(dir / ("est_" + name + "_real.csv"), trial.real->imu, e.real.result);
+    writeEstimateCsv(dir / ("est_" + name + "_twin1.csv"), trial.twin_log.imu, e.first_twin.result);
+    for (std::size_t i = 0; i < e.later_twins.size(); ++i) {
+      writeEstimateCsv(dir / ("est_" + name + "_twin" + std::to_string(i + 2) + ".csv"), trial.twin_log.imu,
+                       e.later_twins[i]);
+    }
+  }
+  const std::vector<std::string> columns = {"t", "q_w", "q_x", "q_y", "q_z"};
+  CsvWriter csv(dir / "twin_reference.csv", columns, std::vector<int>(columns.size(), 10));
+  for (std::size_t k = 0; k < trial.twin_log.q_ref_WB.size(); ++k) {
+    const Eigen::Quaterniond& q = trial.twin_log.q_ref_WB[k];
+    csv << trial.twin_log.imu[k].t_s << q.w() << q.x() << q.y() << q.z();
+    csv.endRow();
+  }
+  csv.close();
 }
 
 }  // namespace imubench::app

@@ -11,6 +11,7 @@
 #include "imubench/app/run.hpp"
 #include "imubench/twin/device_profile.hpp"
 #include "imubench/twin/reference_alignment.hpp"
+#include "imubench/twin/still_at_rest.hpp"
 
 namespace imubench::app {
 namespace {
@@ -68,7 +69,9 @@ Scenario twinScenario(const RecordedLog& log, const LoadedProfile& profile) {
   s.disturbances = profile.disturbances;
   sim::RecordedPhase phase;
   phase.file = log.path.string();
-  phase.poses = std::make_shared<const sim::RecordedPoses>(recordedPoses(log));
+  // the reference's own noise where the module rests is no motion (twin/still_at_rest.hpp)
+  phase.poses = std::make_shared<const sim::RecordedPoses>(
+      twin::stillAtRest(recordedPoses(log), twin::findRestSegments(log.imu, log.nominal_dt_s)));
   phase.duration_s = duration_s;
   if (profile.has_alignment) phase.alignment = profile.alignment;
   s.motion.steps = {phase};
@@ -88,7 +91,7 @@ void requireTwinReference(const RecordedLog& log) {
 }
 
 TwinTrial runTwin(const RecordedLog& log, const ReplayConfig& config, const LoadedProfile* given_profile, int seeds,
-                  unsigned threads) {
+                  unsigned threads, bool keep_every_twin) {
   requireTwinReference(log);
   TwinTrial trial;
   trial.name = logStem(log.path);
@@ -132,7 +135,10 @@ TwinTrial runTwin(const RecordedLog& log, const ReplayConfig& config, const Load
   // every estimator on the real log and on each twin: one job each, written to its own slot
   const std::size_t n_est = config.estimators.size(), per = static_cast<std::size_t>(seeds) + 1;
   trial.estimates.resize(n_est);
-  for (auto& e : trial.estimates) e.simulated.resize(static_cast<std::size_t>(seeds));
+  for (auto& e : trial.estimates) {
+    e.simulated.resize(static_cast<std::size_t>(seeds));
+    if (keep_every_twin) e.later_twins.resize(static_cast<std::size_t>(seeds) - 1);
+  }
   parallelFor(n_est * per, threads, [&](std::size_t job) {
     const std::size_t e = job / per, j = job % per;
     const EstimatorSpec& spec = config.estimators[e];
@@ -140,9 +146,13 @@ TwinTrial runTwin(const RecordedLog& log, const ReplayConfig& config, const Load
       trial.estimates[e].real = replayEstimator(spec, log, config.evaluation, true);
       return;
     }
-    ReplayEstimate estimate = replayEstimator(spec, twins[j - 1], config.evaluation, j == 1);
+    ReplayEstimate estimate = replayEstimator(spec, twins[j - 1], config.evaluation, j == 1 || keep_every_twin);
     trial.estimates[e].simulated[j - 1] = estimate.score;
-    if (j == 1) trial.estimates[e].first_twin = std::move(estimate);
+    if (j == 1) {
+      trial.estimates[e].first_twin = std::move(estimate);
+    } else if (keep_every_twin) {
+      trial.estimates[e].later_twins[j - 2] = std::move(estimate.result);
+    }
   });
   trial.twin_log = std::move(twins.front());
   return trial;

@@ -1,8 +1,8 @@
 // What twin/ identifies from a log, on hand-made streams whose answer is known: the rest segments,
 // the white noise, bias, quantisation and held-magnetometer rate at rest, the field against
 // gravity, the magnetometer's iron against a reference, the reference's clock offset, rotation and
-// lever arm, a magnet attached for a while (a hard-iron window), a dipole in the residual field,
-// and the reference's own noise at rest.
+// lever arm, the magnetometer's latency, a magnet attached for a while (a hard-iron window), a
+// dipole in the residual field, and the reference's own noise at rest.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,11 +12,13 @@
 #include "imubench/core/params.hpp"
 #include "imubench/twin/dipole_fit.hpp"
 #include "imubench/twin/hard_iron_window.hpp"
+#include "imubench/twin/mag_latency.hpp"
 #include "imubench/twin/mag_reference_fit.hpp"
 #include "imubench/twin/noise_profile.hpp"
 #include "imubench/twin/reference_alignment.hpp"
 #include "imubench/twin/reference_noise.hpp"
 #include "imubench/twin/rest_segments.hpp"
+#include "imubench/twin/still_at_rest.hpp"
 
 namespace imubench::twin {
 namespace {
@@ -276,6 +278,95 @@ TEST(DipoleFit, FindsTheMagnetsPositionAndMomentFromTheResidualField) {
   for (std::size_t k = 0; k < p.size(); ++k) noise.push_back(gaussian(rng, 0.8));
   EXPECT_FALSE(explainsTheResidual(fitDipole(noise, p)));
   EXPECT_THROW(fitDipole(std::span(r).first(20), std::span(p).first(20)), std::invalid_argument);
+}
+
+/// The marker motion (rates up to about 2 rad/s) seen by a magnetometer that reads latency_s late,
+/// every third row fresh (95 Hz, BROAD's rows), 0.3 uT of noise per axis; the reference on the
+/// IMU's clock, no rotation or lever arm.
+struct LateMagLog {
+  std::vector<ImuSample> imu;
+  sim::RecordedPoses poses;
+};
+LateMagLog lateMagLog(double latency_s) {
+  const Eigen::Matrix3d W = softIron();
+  const Eigen::Vector3d V(12.0, -7.0, 3.0), e(0.0, 20.0, -42.0);
+  std::mt19937_64 rng(11);
+  LateMagLog log;
+  Eigen::Vector3d held = Eigen::Vector3d::Zero();
+  for (int k = 0; k < static_cast<int>(30.0 * kRate_hz); ++k) {
+    const double t = k * kDt_s;
+    log.poses.t_s.push_back(t);
+    log.poses.q_WM.push_back(markerAttitude(t));
+    log.poses.p_W.push_back(markerPosition(t));
+    ImuSample x;
+    x.t_s = t;
+    x.fresh = kGyrFresh | kAccFresh;
+    if (k % 3 == 0) {
+      held = W * (markerAttitude(t - latency_s).conjugate() * e) + V + gaussian(rng, 0.3);
+      x.fresh |= kMagFresh;
+    }
+    x.mag_B = held;
+    log.imu.push_back(x);
+  }
+  return log;
+}
+
+TEST(MagLatency, TheReferenceDelayedIsThePoseOfThatLongAgo) {
+  // hand-worked: alignedReference's delay_s is the pose at t_k - delay (a late sensor's view)
+  const LateMagLog log = lateMagLog(0.0);
+  ReferenceAlignment none;
+  none.time_offset_s.value = 0.0;
+  const AlignedReference late = alignedReference(log.poses, none, {}, 0.010);
+  const std::size_t k = 4000;
+  EXPECT_LT(late.q_WS[k].angularDistance(markerAttitude(log.poses.t_s[k] - 0.010)), 2e-4);
+  EXPECT_GT(late.q_WS[k].angularDistance(markerAttitude(log.poses.t_s[k])), 10.0 * 2e-4);
+}
+
+// A magnetometer 8 ms late: the latency to 0.3 ms and within 4 of its sigmas, the sigma below
+// 1 ms, the iron fit's residual falling to the noise (0.3 uT per axis, 0.52 uT of |r|; 0.8 uT
+// without the latency); on time: about 0, its residual the noise.
+TEST(MagLatency, FindsHowLateTheMagnetometerReads) {
+  ReferenceAlignment none;
+  none.time_offset_s.value = 0.0;
+  const LateMagLog late = lateMagLog(0.008);
+  const MagLatency l = identifyMagLatency(late.imu, late.poses, none);
+  EXPECT_NEAR(l.latency_s.value, 0.008, 3e-4);
+  EXPECT_GT(l.latency_s.uncertainty, 0.0);
+  EXPECT_LT(l.latency_s.uncertainty, 1e-3);
+  EXPECT_LT(std::abs(l.latency_s.value - 0.008), 4.0 * l.latency_s.uncertainty);
+  EXPECT_NEAR(l.residual_uT, 0.3 * std::sqrt(3.0), 0.02);
+  EXPECT_GT(l.residual_at_zero_uT, 1.4 * l.residual_uT);
+  EXPECT_GT(l.readings, 2800u);
+  const LateMagLog on_time = lateMagLog(0.0);
+  const MagLatency zero = identifyMagLatency(on_time.imu, on_time.poses, none);
+  EXPECT_LT(zero.latency_s.value, 3e-4);
+  EXPECT_NEAR(zero.residual_uT, 0.3 * std::sqrt(3.0), 0.02);
+}
+
+// Hand-worked: a reference jittering by +-0.05 deg about z at 30 deg of yaw, x by 0 / 1 mm, row
+// to row; over rows 10-19 (a rest, rows 14 and 15 without a reference) held at the mean: 30 deg and
+// x 0.5 mm (4 rows of each). The rows outside and the missing rows inside are as they were.
+TEST(StillAtRest, HoldsTheReferencesMeanPoseOverEachRest) {
+  sim::RecordedPoses poses;
+  const double nan = std::nan("");
+  for (int k = 0; k < 30; ++k) {
+    poses.t_s.push_back(k * 0.01);
+    const double yaw = (30.0 + (k % 2 == 0 ? 0.05 : -0.05)) * kDegToRad;
+    poses.q_WM.emplace_back(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+    poses.p_W.emplace_back(0.001 * (k % 2), 0.0, 1.0);
+  }
+  poses.q_WM[14] = poses.q_WM[15] = Eigen::Quaterniond(nan, nan, nan, nan);
+  const sim::RecordedPoses held = stillAtRest(poses, {RowRange{10, 19}});
+  const Eigen::Quaterniond yaw30(Eigen::AngleAxisd(30.0 * kDegToRad, Eigen::Vector3d::UnitZ()));
+  for (std::size_t k = 10; k < 20; ++k) {
+    if (k == 14 || k == 15) continue;
+    EXPECT_LT(held.q_WM[k].angularDistance(yaw30), 1e-9) << k;
+    EXPECT_NEAR(held.p_W[k].x(), 0.0005, 1e-12) << k;
+  }
+  EXPECT_FALSE(held.q_WM[15].coeffs().allFinite());
+  EXPECT_EQ(held.p_W[14], poses.p_W[14]);
+  EXPECT_EQ(held.q_WM[9].coeffs(), poses.q_WM[9].coeffs());
+  EXPECT_EQ(held.p_W[20], poses.p_W[20]);
 }
 
 /// A slow tumble at 50 Hz for 150 s, every reading fresh: m = W R^T e + V + extra(t) + noise

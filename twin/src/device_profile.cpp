@@ -61,11 +61,27 @@ DeviceProfile identifyDevice(std::span<const ImuSample> imu, double dt_s, std::v
   out.reference_noise = referenceNoiseAtRest(reference->q_WM, n.rests);
   out.alignment = alignReference(imu, *reference, movement, gyro.turn_on_bias, params.alignment);
   accel.bias = valuesOf(out.alignment->accel_bias_mps2);
-  const AlignedReference aligned = alignedReference(*reference, *out.alignment, params.alignment);
   // the magnetometer's noise of one reading, per axis: the density at its own rate
   const double mag_rate_hz = n.mag_rate_hz.known() ? n.mag_rate_hz.value : 1.0 / dt_s;
   const double reading_sigma_uT = mag.noise_density * std::sqrt(mag_rate_hz);
-  IronWithWindow iron = fitIronWithWindow(imu, aligned.q_WS, reading_sigma_uT, params.mag_fit, params.hard_iron_window);
+  const auto ironAgainst = [&](const AlignedReference& aligned) {
+    return fitIronWithWindow(imu, aligned.q_WS, reading_sigma_uT, params.mag_fit, params.hard_iron_window);
+  };
+  // the latency, read off the readings without an attached magnet (its step, found on time first,
+  // dwarfs what the latency does to the residual)
+  AlignedReference aligned = alignedReference(*reference, *out.alignment, params.alignment);
+  IronWithWindow iron = ironAgainst(aligned);
+  const std::vector<ImuSample> without_attached =
+      iron.window && explainsTheResidual(*iron.window) ? withoutTheStep(imu, *iron.window) : std::vector<ImuSample>{};
+  out.mag_latency = identifyMagLatency(without_attached.empty() ? imu : std::span<const ImuSample>(without_attached),
+                                       *reference, *out.alignment, params.alignment, params.mag_fit, params.mag_latency);
+  const Figure& latency = out.mag_latency->latency_s;
+  if (latency.value >= params.min_latency_sigmas * latency.uncertainty && latency.value > 0.0) {
+    out.sensor.timing.mag_latency_s = latency.value;
+    // the magnetometer's view of the reference: the pose of its latency ago
+    aligned = alignedReference(*reference, *out.alignment, params.alignment, latency.value);
+    iron = ironAgainst(aligned);
+  }
   out.mag_fit = std::move(iron.fit);
   out.hard_iron_window = iron.window;
   std::vector<ImuSample> without_magnet;

@@ -140,7 +140,7 @@ MagReferenceFit fitMagAgainstReference(std::span<const ImuSample> imu, std::span
   for (int i = 0; i < 3; ++i) out.residual_rms_uT[i] = {std::sqrt(sq[i] / static_cast<double>(n)), 0.0, n};
 
   // jackknife over blocks
-  const auto blocks = static_cast<std::size_t>(params.blocks);
+  const auto blocks = static_cast<std::size_t>(std::max(params.blocks, 0));
   std::vector<Solution> leave_out;
   for (std::size_t b = 0; b < blocks; ++b) {
     std::vector<Reading> rest;
@@ -151,6 +151,7 @@ MagReferenceFit fitMagAgainstReference(std::span<const ImuSample> imu, std::span
   }
   const double factor = static_cast<double>(blocks - 1) / static_cast<double>(blocks);
   const auto jackknife = [&](auto of) {
+    if (blocks < 2) return std::numeric_limits<double>::quiet_NaN();
     double mean = 0.0, var = 0.0;
     for (const auto& j : leave_out) mean += of(j);
     mean /= static_cast<double>(blocks);

@@ -129,7 +129,7 @@ Figure withSpread(double value, const std::vector<double>& blocks, std::size_t s
 }  // namespace
 
 AlignedReference alignedReference(const sim::RecordedPoses& poses, const ReferenceAlignment& alignment,
-                                  const AlignmentParams& params) {
+                                  const AlignmentParams& params, double delay_s) {
   const sim::RecordedPoses bridged = sim::bridgeGaps(poses);
   const sim::PoseSpline spline(bridged.t_s, bridged.q_WM, bridged.p_W, params.attitude_knot_spacing_s,
                                params.position_knot_spacing_s);
@@ -142,7 +142,7 @@ AlignedReference alignedReference(const sim::RecordedPoses& poses, const Referen
   out.p_S_W.assign(poses.t_s.size(), Eigen::Vector3d::Constant(nan));
   for (std::size_t k = 0; k < poses.t_s.size(); ++k) {
     if (!poses.q_WM[k].coeffs().allFinite() || !poses.p_W[k].allFinite()) continue;
-    const sim::ReferenceState s = spline.at(poses.t_s[k] + alignment.time_offset_s.value);
+    const sim::ReferenceState s = spline.at(poses.t_s[k] + alignment.time_offset_s.value - delay_s);
     out.q_WS[k] = s.q_WB * q_MS;
     out.p_S_W[k] = s.p_W + out.q_WS[k] * alignment.lever_arm_S_m;
   }

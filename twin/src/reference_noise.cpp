@@ -13,6 +13,15 @@ double angleBetween(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
 
 }  // namespace
 
+Eigen::Quaterniond chordalMean(std::span<const Eigen::Quaterniond> q) {
+  if (q.empty()) return Eigen::Quaterniond::Identity();
+  Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+  for (const auto& x : q) sum += (x.coeffs().dot(q.front().coeffs()) < 0.0 ? -1.0 : 1.0) * x.coeffs();
+  Eigen::Quaterniond mean;
+  mean.coeffs() = sum.normalized();
+  return mean;
+}
+
 ReferenceNoise referenceNoiseAtRest(std::span<const Eigen::Quaterniond> q_WM, const std::vector<RowRange>& rests) {
   ReferenceNoise out;
   double spread_sum = 0.0, step_sum = 0.0;
@@ -24,10 +33,7 @@ ReferenceNoise referenceNoiseAtRest(std::span<const Eigen::Quaterniond> q_WM, co
       if (q_WM[k].coeffs().allFinite()) q.push_back(q_WM[k].normalized());
     }
     if (q.empty()) continue;
-    Eigen::Vector4d sum = Eigen::Vector4d::Zero();
-    for (const auto& x : q) sum += (x.coeffs().dot(q.front().coeffs()) < 0.0 ? -1.0 : 1.0) * x.coeffs();
-    Eigen::Quaterniond mean;
-    mean.coeffs() = sum.normalized();
+    const Eigen::Quaterniond mean = chordalMean(q);
     double segment = 0.0;
     for (std::size_t i = 0; i < q.size(); ++i) {
       segment += std::pow(angleBetween(mean, q[i]), 2);

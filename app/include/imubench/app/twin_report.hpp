@@ -5,6 +5,11 @@
 //   summary.md          the truth residuals and that table
 //   heading_error.png   heading error over time of every estimator, real against simulated (seed 1)
 //   signals.png         the real against the simulated gyroscope and magnetometer, per axis
+// with --diagnostics also (writeTwinDiagnostics)
+//   est_<name>_real.csv, est_<name>_twin<seed>.csv   replay's est_<name>.csv of the real log and of
+//                       each twin (estimate, heading, every diagnostic channel)
+//   twin_reference.csv  t,q_w,q_x,q_y,q_z: the reference each twin is scored against (empty where
+//                       the real log has none; the real log's is in the log)
 // and over a folder one table of every trial (twinFolderMarkdown, twinCsv).
 
 #include <filesystem>
@@ -33,5 +38,9 @@ std::string twinFolderMarkdown(const std::vector<const TwinTrial*>& trials, cons
 /// Writes a trial's files into dir; returns the PNG names (none unless plots).
 std::vector<std::string> writeTwinTrial(const std::filesystem::path& dir, const TwinTrial& trial,
                                         const std::string& given_profile_text, bool plots, unsigned threads);
+
+/// The est_*.csv of the real log and of every twin and twin_reference.csv (the trial must come
+/// from runTwin with keep_every_twin).
+void writeTwinDiagnostics(const std::filesystem::path& dir, const TwinTrial& trial);
 
 }  // namespace imubench::app

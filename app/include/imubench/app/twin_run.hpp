@@ -23,6 +23,7 @@ struct TwinEstimate {
   ReplayEstimate real;                    ///< with its streams
   std::vector<ReplayScore> simulated;     ///< one per seed
   ReplayEstimate first_twin;              ///< seed 1 with its streams (for the figures)
+  std::vector<EstimatorResult> later_twins;  ///< seeds 2..N with their streams (only with keep_every_twin)
 };
 
 struct TwinTrial {
@@ -37,7 +38,8 @@ struct TwinTrial {
 };
 
 /// The scenario a twin is simulated with: the log's rate, physics at an integer multiple of it
-/// (1 kHz or faster), the recorded motion with the profile's alignment, its sensor and field.
+/// (1 kHz or faster), the recorded motion with the profile's alignment, held still over the
+/// log's rest segments (twin/still_at_rest.hpp), its sensor and field.
 Scenario twinScenario(const RecordedLog& log, const LoadedProfile& profile);
 
 /// InputError unless the log has a reference orientation and position (a twin follows the
@@ -47,7 +49,8 @@ void requireTwinReference(const RecordedLog& log);
 /// Builds the twins and scores every estimator. InputError if the log has no reference
 /// orientation and position (a twin follows the recorded motion) or if the profile cannot be
 /// identified from it. threads: worker threads (the results do not depend on them).
+/// keep_every_twin: keep every seed's estimates and diagnostics (later_twins), not only seed 1's.
 TwinTrial runTwin(const RecordedLog& log, const ReplayConfig& config, const LoadedProfile* given_profile, int seeds,
-                  unsigned threads);
+                  unsigned threads, bool keep_every_twin = false);
 
 }  // namespace imubench::app

@@ -7,7 +7,10 @@
 // first rest's mean), every sensor's quantisation step, the magnetometer's noise at its own rate
 // and that rate; a Gauss-Markov bias where the Allan deviation of the longest rest shows its hump (every axis).
 // With a reference orientation (reference_alignment.hpp, mag_reference_fit.hpp): the
-// accelerometer bias of the lever-arm fit, the magnetometer's W and V, and the Earth field's
+// accelerometer bias of the lever-arm fit, the magnetometer's latency against the gyro
+// (mag_latency.hpp, read off the readings without an attached magnet; in the profile when it is
+// at least 2 sigma from 0, the iron, window and dipole then fitted with it), the magnetometer's W
+// and V, and the Earth field's
 // magnitude, inclination and declination in the reference's world frame; a magnet attached for a
 // while (hard_iron_window.hpp: the sensor's hard_iron_step over a window, the iron then fitted
 // outside it), and a world-fixed dipole fitted to what the iron fit (and the window) leave
@@ -27,6 +30,7 @@
 #include "imubench/sim/sensor_model.hpp"
 #include "imubench/twin/dipole_fit.hpp"
 #include "imubench/twin/hard_iron_window.hpp"
+#include "imubench/twin/mag_latency.hpp"
 #include "imubench/twin/mag_reference_fit.hpp"
 #include "imubench/twin/noise_profile.hpp"
 #include "imubench/twin/reference_alignment.hpp"
@@ -40,6 +44,7 @@ struct DeviceProfile {
   NoiseProfile noise;
   std::optional<ReferenceAlignment> alignment;  ///< with a reference
   std::optional<ReferenceNoise> reference_noise;  ///< with a reference: its orientation's noise at rest
+  std::optional<MagLatency> mag_latency;        ///< with a reference (in the profile when significant)
   std::optional<MagReferenceFit> mag_fit;       ///< with a reference
   std::optional<HardIronWindow> hard_iron_window;  ///< with a reference: a significant window (in the profile if it explains the residual)
   std::optional<DipoleFit> dipole;              ///< with a reference: a magnet in the residual field
@@ -54,6 +59,8 @@ struct IdentifyParams {
   RestParams rest;
   AlignmentParams alignment;
   MagFitParams mag_fit;
+  MagLatencyParams mag_latency;
+  double min_latency_sigmas = 2.0;  ///< the latency goes into the profile when latency / its sigma is at least this
   HardIronWindowParams hard_iron_window;
 };
 

@@ -27,7 +27,7 @@ struct MagFitParams {
   double trim_factor = 3.0;  ///< residual / median residual beyond which a reading is left out
   int trim_rounds = 3;
   int iterations = 50;       ///< alternations at most
-  int blocks = 8;            ///< jackknife blocks
+  int blocks = 8;            ///< jackknife blocks; below 2, no uncertainty (NaN)
 };
 
 struct MagReferenceFit {

@@ -56,8 +56,10 @@ struct AlignedReference {
   std::vector<Eigen::Quaterniond> q_WS;
   std::vector<Eigen::Vector3d> p_S_W;
 };
+/// delay_s: the pose at t_k - delay_s instead (what a sensor that reads that late sees: the
+/// magnetometer's latency, mag_latency.hpp).
 AlignedReference alignedReference(const sim::RecordedPoses& poses, const ReferenceAlignment& alignment,
-                                  const AlignmentParams& params = {});
+                                  const AlignmentParams& params = {}, double delay_s = 0.0);
 
 /// The other way: what the reference system records of a sensor's true motion (a twin's truth),
 /// the marker body's pose q_WM = q_WS q_MS^-1, p_M = p_S - R_WS lever arm, on the reference's

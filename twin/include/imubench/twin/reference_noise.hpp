@@ -25,6 +25,10 @@ struct ReferenceNoise {
   std::size_t segments = 0;
 };
 
+/// The chordal mean of orientations: their sum, each sign-aligned to the first, normalised
+/// (q and -q are the same rotation). Identity for none.
+Eigen::Quaterniond chordalMean(std::span<const Eigen::Quaterniond> q);
+
 /// Over the rows of rests where q_WM is finite; spread unknown (NaN) with no such row.
 ReferenceNoise referenceNoiseAtRest(std::span<const Eigen::Quaterniond> q_WM, const std::vector<RowRange>& rests);
 
