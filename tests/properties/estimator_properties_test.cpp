@@ -16,6 +16,7 @@
 #include "imubench/estimator/quaternion.hpp"
 #include "imubench/estimator/registry.hpp"
 
+#include "../draws_in_order.hpp"
 #include "../estimator_test_support.hpp"
 
 namespace imubench {
@@ -67,12 +68,13 @@ double inclinationError(const Eigen::Quaterniond& est, const Eigen::Quaterniond&
 std::vector<ImuSample> randomStream(int n, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const auto draw = [&] { return u(rng); };
   std::vector<ImuSample> out(n);
   for (int k = 0; k < n; ++k) {
     out[k].t_s = k * kDt;
-    out[k].gyr_B = 3.0 * Eigen::Vector3d(u(rng), u(rng), u(rng));
-    out[k].acc_B = Eigen::Vector3d(0, 0, kG) + 4.0 * Eigen::Vector3d(u(rng), u(rng), u(rng));
-    out[k].mag_B = earthField_uT() + 30.0 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+    out[k].gyr_B = 3.0 * testing::drawnInOrder<Eigen::Vector3d>(draw);
+    out[k].acc_B = Eigen::Vector3d(0, 0, kG) + 4.0 * testing::drawnInOrder<Eigen::Vector3d>(draw);
+    out[k].mag_B = earthField_uT() + 30.0 * testing::drawnInOrder<Eigen::Vector3d>(draw);
   }
   return out;
 }

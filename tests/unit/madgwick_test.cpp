@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "../draws_in_order.hpp"
 #include "imubench/estimator/quaternion.hpp"
 
 namespace imubench {
@@ -19,7 +20,8 @@ Eigen::Vector3d earthField(double inclination_deg, double declination_deg) {
 
 Eigen::Quaterniond randomAttitude(std::mt19937& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  return Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized();
+  const auto v = testing::drawnInOrder<Eigen::Vector4d>([&] { return u(rng); });
+  return Eigen::Quaterniond(v[0], v[1], v[2], v[3]).normalized();
 }
 
 /// ½‖f_g‖² + ½‖f_b‖², b_W held fixed (as Madgwick's gradient step holds it).
@@ -32,10 +34,11 @@ double objective(const Eigen::Vector4d& q, const Eigen::Vector3d& a, const Eigen
 TEST(MadgwickGradient, JacobianMatchesCentralDifferences) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const auto draw = [&] { return u(rng); };
   for (int trial = 0; trial < 20; ++trial) {
     // also off the unit sphere: the Jacobian is of the polynomial, not of the rotation
-    const Eigen::Vector4d q(u(rng), u(rng), u(rng), u(rng));
-    const Eigen::Vector3d d(u(rng), u(rng), u(rng)), s(u(rng), u(rng), u(rng));
+    const auto q = testing::drawnInOrder<Eigen::Vector4d>(draw);
+    const auto d = testing::drawnInOrder<Eigen::Vector3d>(draw), s = testing::drawnInOrder<Eigen::Vector3d>(draw);
     const Eigen::Matrix<double, 3, 4> J = madgwickResidualJacobian(q, d);
     const double h = 1e-6;
     for (int j = 0; j < 4; ++j) {

@@ -198,7 +198,8 @@ TEST(SmallestEigenvalue, FromZeroOnAnyPositiveSemiDefiniteMatrix) {
   for (int trial = 0; trial < 200; ++trial) {
     Eigen::Matrix4d A;
     for (int i = 0; i < 16; ++i) A(i / 4, i % 4) = rng.normal();
-    const Eigen::Vector4d spectrum(std::pow(10.0, rng.uniform(-6, 0)), rng.uniform(0, 1), rng.uniform(0, 1), 1.0);
+    const double s2 = rng.uniform(0, 1), s1 = rng.uniform(0, 1), s0 = std::pow(10.0, rng.uniform(-6, 0));  // see normal3()
+    const Eigen::Vector4d spectrum(s0, s1, s2, 1.0);
     const Eigen::Matrix4d Q = Eigen::HouseholderQR<Eigen::Matrix4d>(A).householderQ();
     const Eigen::Matrix4d M = Q * spectrum.asDiagonal() * Q.transpose();
     EXPECT_NEAR(smallestEigenvalueAbove(M, 0.0), spectrum.minCoeff(), 1e-13) << "trial " << trial;
