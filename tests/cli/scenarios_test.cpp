@@ -5,11 +5,14 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
+#include "imubench/app/errors.hpp"
 #include "imubench/app/run.hpp"
 #include "imubench/app/scenario.hpp"
+#include "imubench/estimator/registry.hpp"
 #include "test_support.hpp"
 
 namespace imubench::app::test {
@@ -51,6 +54,23 @@ TEST(Scenarios, TurntableAndFreeAccelerationParseWithTheirLabelledPhases) {
   for (const auto& segment : sim::expandTimeline(accel.motion, accel.seed)) shaking += segment.phase == Phase::kFreeAcceleration;
   EXPECT_EQ(shaking, 6);
   EXPECT_EQ(accel.estimators.at(1).name, "paper_no_xi_a");
+}
+
+TEST(Scenarios, EveryTypeAtItsDefaultsReadsBackFromTheResolvedYaml) {
+  // resolved.yaml writes every parameter of every estimator: a preset's value outside its key's
+  // range (paper_literal's bias_tracker.change_interval_s 0 against "> 0", found by scenario_fuzz)
+  // made the resolved.yaml of every run with that estimator unreadable
+  Scenario s = loadScenario(kScenarios / "paper_desk_rotation_9axis.yaml");
+  s.estimators.clear();
+  for (const std::string_view type : estimatorTypeNames()) {
+    s.estimators.push_back(EstimatorSpec{std::string(type), *estimatorTypeFromName(type)});
+  }
+  const std::string text = resolvedYaml(s);
+  try {
+    EXPECT_EQ(resolvedYaml(parseScenario(text, "resolved.yaml")), text);
+  } catch (const InputError& e) {
+    ADD_FAILURE() << e.what();
+  }
 }
 
 TEST(Scenarios, ReadmeListsEveryParameter) {

@@ -46,7 +46,7 @@ namespace imubench {
 inline constexpr int kDelayBlocks = 64;
 
 struct BiasTrackerParams {
-  double change_interval_s = 0.01;           ///< [decision] d is the change of |mean gyr~| between intervals this long (s)
+  double change_interval_s = 0.01;           ///< [decision] d is the change of |mean gyr~| between intervals this long (s); 0 = every sample
   double change_time_constant_s = 0.0949122; ///< eq. 2 low-pass time constant (s); alpha = 0.9 per 0.01 s
   double still_threshold = 0.2 * kDegToRad;  ///< eps_d: filtered |gyr| change below which the gyro may be still (rad/s)
   double still_time_s = 2.0;                 ///< T_still: how long the test must hold before the bias is learnt (s)
@@ -60,8 +60,8 @@ struct BiasTrackerParams {
 
   template <class V>
   void visit(V& v) {
-    v.value({"change_interval_s", "s", 1.0, Range::above(0.0),
-             "eq. 2: d is the change of |mean gyr| between intervals this long (0.01: the paper's samples at 100 Hz)"},
+    v.value({"change_interval_s", "s", 1.0, Range::atLeast(0.0),
+             "eq. 2: d is the change of |mean gyr| between intervals this long (0.01: the paper's samples at 100 Hz; 0: every sample, paper_literal)"},
             change_interval_s);
     v.value({"change_time_constant_s", "s", 1.0, Range::above(0.0),
              "eq. 2: time constant of the low-pass of d (0.0949: alpha = 0.9 per 0.01 s)"}, change_time_constant_s);
