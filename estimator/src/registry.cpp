@@ -18,9 +18,11 @@ constexpr auto typeNames(std::index_sequence<I...>) {
 template <std::size_t... I>
 std::optional<EstimatorType> typeFromName(std::string_view name, std::index_sequence<I...>) {
   std::optional<EstimatorType> out;
-  ((name == std::variant_alternative_t<I, EstimatorType>::kType ? (out.emplace(std::in_place_index<I>), true)
-                                                                  : false) ||
-   ...);
+  // the fold stops at the first match; its value is out's
+  static_cast<void>(((name == std::variant_alternative_t<I, EstimatorType>::kType
+                          ? (out.emplace(std::in_place_index<I>), true)
+                          : false) ||
+                     ...));
   return out;
 }
 

@@ -75,14 +75,11 @@ TEST(LowPass2, AVaryingStepFollowsTheSameContinuousFilter) {
   const double tau = 0.05;
   const auto x = [](double t) { return Eigen::Matrix<double, 1, 1>(std::sin(2.0 * kPi * 2.0 * t)); };
   LowPass2<1> fine, jittered;
-  double t_fine = 0.0, t_jit = 0.0, worst = 0.0;
+  double t_jit = 0.0, worst = 0.0;
   for (int k = 0; k < 400; ++k) {
     const double dt = k % 2 == 0 ? 0.0035 : 0.007;
     // hold the input at the middle of the interval for both, so only the stepping differs
-    for (int i = 0; i < 70; ++i) {
-      fine.step(butterworth2(tau, dt / 70), x(t_jit + dt / 2));
-      t_fine += dt / 70;
-    }
+    for (int i = 0; i < 70; ++i) fine.step(butterworth2(tau, dt / 70), x(t_jit + dt / 2));
     jittered.step(butterworth2(tau, dt), x(t_jit + dt / 2));
     t_jit += dt;
     worst = std::max(worst, std::abs(fine.y(0) - jittered.y(0)));
