@@ -97,6 +97,29 @@ ModuleLayout findModule(const mjModel* m, const std::string& file) {
   return layout;
 }
 
+/// MuJoCo stages that can only compute zeros for this model, as mjDSBL_ flags: skipping them
+/// changes no bit of the state, and they were a third of a physics step. Contacts: no explicit
+/// pair, and every geom off the world body has contype = conaffinity = 0 (world geoms never collide
+/// with each other). The constraint solver: no contact, equality, limit or friction loss. Passive
+/// forces: no joint stiffness or damping, no tendon, no fluid.
+int stagesThatComputeNothing(const mjModel* m) {
+  bool can_touch = m->npair > 0;
+  for (int g = 0; g < m->ngeom; ++g) {
+    can_touch = can_touch || (m->geom_bodyid[g] != 0 && (m->geom_contype[g] != 0 || m->geom_conaffinity[g] != 0));
+  }
+  bool constrained = can_touch || m->neq > 0 || m->ntendon > 0;
+  bool passive = m->ntendon > 0 || m->opt.density != 0.0 || m->opt.viscosity != 0.0;
+  for (int j = 0; j < m->njnt; ++j) {
+    constrained = constrained || m->jnt_limited[j] != 0;
+    passive = passive || m->jnt_stiffness[j] != 0.0;
+  }
+  for (int v = 0; v < m->nv; ++v) {
+    constrained = constrained || m->dof_frictionloss[v] != 0.0;
+    passive = passive || m->dof_damping[v] != 0.0;
+  }
+  return (can_touch ? 0 : mjDSBL_CONTACT) | (constrained ? 0 : mjDSBL_CONSTRAINT) | (passive ? 0 : mjDSBL_PASSIVE);
+}
+
 /// Shortest rotation vector of q (rad).
 Eigen::Vector3d rotationVector(const Eigen::Quaterniond& q) {
   const Eigen::AngleAxisd aa(q);
@@ -176,6 +199,7 @@ TruthStream simulate(const MotionScript& script, const Environment& env, const S
   m->opt.timestep = params.physics_dt_s;
   Eigen::Map<Eigen::Vector3d>(m->opt.gravity) = env.g_W();
   Eigen::Map<Eigen::Vector3d>(m->opt.magnetic) = env.m_W();
+  m->opt.disableflags |= stagesThatComputeNothing(m);
   std::unique_ptr<mjData, DataDeleter> data(mj_makeData(m));
   mjData* d = data.get();
 
@@ -223,6 +247,14 @@ TruthStream simulate(const MotionScript& script, const Environment& env, const S
   for (std::int64_t k = 0; k < n_steps; ++k) {
     const double t = static_cast<double>(k) * dt;  // not d->time, which a reset would rewind
     const ReferenceState ref = trajectory.at(t);
+    // sensors are read only at sampling steps, and nothing in the dynamics reads them: the other
+    // steps skip them (the accelerometer's post-constraint pass was 20 % of a step)
+    const bool sampling = k % steps_per_sample == 0;
+    if (sampling) {
+      m->opt.disableflags &= ~mjDSBL_SENSOR;
+    } else {
+      m->opt.disableflags |= mjDSBL_SENSOR;
+    }
     mj_step1(m, d);
 
     // state at t (mj_step1 leaves qpos/qvel untouched)
@@ -256,7 +288,7 @@ TruthStream simulate(const MotionScript& script, const Environment& env, const S
     }
 
     // all sensors now hold the state at t (see simulate.hpp)
-    if (k % steps_per_sample == 0) {
+    if (sampling) {
       const mjtNum* s = d->sensordata;
       TruthSample sample;
       sample.t_s = static_cast<double>(k / steps_per_sample) / params.sample_rate_hz;

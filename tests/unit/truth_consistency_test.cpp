@@ -8,8 +8,13 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
+#include <string>
+
+#include <unistd.h>
 
 #include "imubench/estimator/quaternion.hpp"
 #include "imubench/sim/simulate.hpp"
@@ -190,6 +195,48 @@ TEST(TruthSimulation, DecimatesToTheSampleRate) {
   ASSERT_EQ(truth.size(), 1201u);
   EXPECT_DOUBLE_EQ(truth[1].t_s, 0.01);
   EXPECT_DOUBLE_EQ(truth.back().t_s, 12.0);
+}
+
+bool sameSample(const TruthSample& a, const TruthSample& b) {
+  return a.t_s == b.t_s && a.q_WB.coeffs() == b.q_WB.coeffs() && a.omega_B == b.omega_B && a.f_B == b.f_B &&
+         a.h_B == b.h_B && a.p_W == b.p_W && a.phase == b.phase;
+}
+
+TEST(TruthSimulation, TheStepsBetweenSamplesSkipOnlyWorkNothingReads) {
+  // the sensors run only at sampling steps: at 100 Hz the samples are, bit for bit, every tenth of
+  // the 1 kHz stream, whose steps all run them
+  SimParams every_step;
+  every_step.sample_rate_hz = 1000.0;
+  const TruthStream dense = simulate(shortScript(), Environment{}, every_step, kSeed);
+  const TruthStream sparse = simulate(shortScript(), Environment{}, SimParams{}, kSeed);
+  ASSERT_EQ(dense.size(), 10 * (sparse.size() - 1) + 1);
+  for (std::size_t i = 0; i < sparse.size(); ++i) {
+    ASSERT_TRUE(sameSample(sparse[i], dense[10 * i])) << "sample " << i;
+  }
+  // contacts and the constraint solver are skipped when no geom can touch another: a module that
+  // could collide, over a table that cannot, runs both and gives the same bits
+  std::ifstream in(defaultModelFile());
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string model = text.str();
+  const auto replace = [&model](const std::string& from, const std::string& to) {
+    const std::size_t at = model.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    model.replace(at, from.size(), to);
+  };
+  replace(R"(contype="0" conaffinity="0")", R"(contype="1" conaffinity="1")");
+  replace(R"(<geom name="table")", R"(<geom name="table" contype="0" conaffinity="0")");
+  const std::filesystem::path file = std::filesystem::temp_directory_path() /
+                                     ("imubench_colliding_module_" + std::to_string(::getpid()) + ".xml");
+  std::ofstream(file) << model;
+  SimParams colliding;
+  colliding.model_file = file.string();
+  const TruthStream checked = simulate(shortScript(), Environment{}, colliding, kSeed);
+  std::filesystem::remove(file);
+  ASSERT_EQ(checked.size(), sparse.size());
+  for (std::size_t i = 0; i < sparse.size(); ++i) {
+    ASSERT_TRUE(sameSample(checked[i], sparse[i])) << "sample " << i;
+  }
 }
 
 TEST(TruthSimulation, ReportsBadModelsAndParameters) {

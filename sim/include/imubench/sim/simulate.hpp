@@ -16,7 +16,10 @@
 // sets xfrc_applied, then mj_step2 (acceleration stage, accelerometer, then integration). Sensor
 // data read after mj_step2 all belong to the state at the start of that step, time k * dt (not
 // d->time, which has advanced): every field of a TruthSample is one instant. Samples are taken
-// every physics_rate / sample_rate_hz steps, the first at t = 0, the last at the script's end.
+// every physics_rate / sample_rate_hz steps, the first at t = 0, the last at the script's end;
+// the steps in between run with MuJoCo's sensors disabled, and a model without contacts,
+// constraints or passive forces runs with those stages disabled (all only skip work whose results
+// nothing reads or that can only compute zeros).
 //
 // Truth comes from MuJoCo's sensors, not from the script:
 //   framequat -> q_WB, gyro -> omega_B, accelerometer -> f_B, magnetometer -> h_B, framepos -> p_W.
