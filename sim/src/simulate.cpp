@@ -242,8 +242,12 @@ TruthStream simulate(const MotionScript& script, const Environment& env, const S
   truth.reserve(static_cast<std::size_t>(n_samples));
   SimStats local;
   const auto wall_start = std::chrono::steady_clock::now();
-  Eigen::Map<Eigen::Vector3d> force_out(d->xfrc_applied + 6 * layout.body);
-  Eigen::Map<Eigen::Vector3d> torque_out(d->xfrc_applied + 6 * layout.body + 3);
+  // the wrench goes straight into the free joint's generalized forces: its translational dofs
+  // take the force in W, its rotational dofs (omega_B) the torque in B, as the centre of mass is the
+  // joint's origin; xfrc_applied would map the same wrench through a point Jacobian every step (5 %
+  // of a step)
+  Eigen::Map<Eigen::Vector3d> force_out(d->qfrc_applied + layout.qvel);
+  Eigen::Map<Eigen::Vector3d> torque_out(d->qfrc_applied + layout.qvel + 3);
   for (std::int64_t k = 0; k < n_steps; ++k) {
     const double t = static_cast<double>(k) * dt;  // not d->time, which a reset would rewind
     const ReferenceState ref = trajectory.at(t);
@@ -274,7 +278,7 @@ TruthStream simulate(const MotionScript& script, const Environment& env, const S
         R_err * ref.alpha_B + kp * rotationVector(q_err) + kd * (R_err * ref.omega_B - omega_B);
     const Eigen::Vector3d torque_B = inertia_B * alpha_cmd_B + omega_B.cross(inertia_B * omega_B);
     force_out = force_W;
-    torque_out = q_WB * torque_B;
+    torque_out = torque_B;
 
     local.max_tracking_error_m = std::max(local.max_tracking_error_m, (ref.p_W - p_W).norm());
     local.max_tracking_error_rad = std::max(local.max_tracking_error_rad, q_WB.angularDistance(ref.q_WB));

@@ -6,14 +6,14 @@
 // gyro, accelerometer, magnetometer, framepos. opt.gravity = env.g_W(), opt.magnetic = env.m_W()
 // and opt.timestep = physics_dt_s are set here, whatever the file says.
 //
-// Drive. At each physics step a wrench at the centre of mass (xfrc_applied, world frame) makes
-// the body follow the scripted Trajectory: feedforward m (a_ref - g_W) and I alpha + omega x I omega
-// plus a critically damped PD on the pose error at tracking_bandwidth_hz. The module's geom does
-// not collide (contype = conaffinity = 0): on the desk the PD holds it at the table top, which
-// avoids the ~60 Hz hopping of a box sliding on a table with friction.
+// Drive. At each physics step a wrench at the centre of mass (the free joint's qfrc_applied: force
+// in W, torque in B) makes the body follow the scripted Trajectory: feedforward m (a_ref - g_W) and
+// I alpha + omega x I omega plus a critically damped PD on the pose error at tracking_bandwidth_hz.
+// The module's geom does not collide (contype = conaffinity = 0): on the desk the PD holds it at
+// the table top, which avoids the ~60 Hz hopping of a box sliding on a table with friction.
 //
 // Sampling instant. Each physics step runs mj_step1 (position and velocity stages, their sensors),
-// sets xfrc_applied, then mj_step2 (acceleration stage, accelerometer, then integration). Sensor
+// sets qfrc_applied, then mj_step2 (acceleration stage, accelerometer, then integration). Sensor
 // data read after mj_step2 all belong to the state at the start of that step, time k * dt (not
 // d->time, which has advanced): every field of a TruthSample is one instant. Samples are taken
 // every physics_rate / sample_rate_hz steps, the first at t = 0, the last at the script's end;
