@@ -123,6 +123,30 @@ TEST_F(MujocoConventions, FreeJointAngularVelocityAndGyroAreInTheBodyFrame) {
   EXPECT_NEAR((sensor("imu_gyro") - Eigen::Vector3d(0.0, 0.0, 1.0)).norm(), 0.0, 1e-9);
 }
 
+TEST_F(MujocoConventions, FreeJointGeneralizedForceIsForceInTheWorldThenTorqueInTheBody) {
+  // the truth simulation drives the module through qfrc_applied (sim/simulate.hpp)
+  Eigen::Map<Eigen::Vector3d>(m_->opt.gravity).setZero();
+  // tilted: 90 deg about world x, so body z points along world -y
+  setAttitude(Eigen::Quaterniond(Eigen::AngleAxisd(0.5 * M_PI, Eigen::Vector3d::UnitX())));
+  const double mass = m_->body_mass[body_];
+  const Eigen::Vector3d inertia_B(m_->body_inertia + 3 * body_);  // principal axes = body axes (a box)
+  // 2 N along world x, 1 N m about body z
+  d_->qfrc_applied[qvel_] = 2.0;
+  d_->qfrc_applied[qvel_ + 5] = 1.0;
+  mj_forward(m_, d_);
+  const Eigen::Vector3d a_W(d_->qacc + qvel_), alpha_B(d_->qacc + qvel_ + 3);
+  EXPECT_NEAR((a_W - Eigen::Vector3d(2.0 / mass, 0.0, 0.0)).norm(), 0.0, 1e-9 / mass);
+  EXPECT_NEAR((alpha_B - Eigen::Vector3d(0.0, 0.0, 1.0 / inertia_B.z())).norm(), 0.0, 1e-9 / inertia_B.z());
+  // the same wrench as xfrc_applied at the centre of mass: torque in W, about world -y
+  d_->qfrc_applied[qvel_] = 0.0;
+  d_->qfrc_applied[qvel_ + 5] = 0.0;
+  d_->xfrc_applied[6 * body_] = 2.0;
+  d_->xfrc_applied[6 * body_ + 4] = -1.0;
+  mj_forward(m_, d_);
+  EXPECT_NEAR((Eigen::Vector3d(d_->qacc + qvel_) - a_W).norm(), 0.0, 1e-9 / mass);
+  EXPECT_NEAR((Eigen::Vector3d(d_->qacc + qvel_ + 3) - alpha_B).norm(), 0.0, 1e-9 / inertia_B.z());
+}
+
 TEST(EigenConventions, QuaternionCoeffsAreXyzwWhileTheConstructorIsWxyz) {
   const Eigen::Quaterniond q(1.0, 2.0, 3.0, 4.0);  // (w, x, y, z)
   EXPECT_EQ(q.w(), 1.0);
