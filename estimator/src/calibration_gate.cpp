@@ -2,12 +2,24 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace imubench {
 
-CalibrationGate::CalibrationGate(const CalibrationGateParams& params) : params_(params) { reset(); }
+CalibrationGate::CalibrationGate(const CalibrationGateParams& params)
+    : params_(params),
+      spread_per_field_(std::sin(params.direction_allowance_deg * std::numbers::pi / 180.0) / std::sqrt(2.0)) {
+  reset();
+}
 
 void CalibrationGate::reset() { state_ = State{}; }
+
+double CalibrationGate::threshold_uT(double noise_sigma_uT, double field_norm_uT) const {
+  const double paper_uT = params_.rms_threshold_sigmas * noise_sigma_uT;
+  if (spread_per_field_ == 0.0) return paper_uT;
+  const double spread_uT = spread_per_field_ * field_norm_uT;
+  return std::max(paper_uT, std::sqrt(noise_sigma_uT * noise_sigma_uT + spread_uT * spread_uT));  // uT: no overflow
+}
 
 void CalibrationGate::closeWindow(const GateEvidence& evidence, double field_norm_uT) {
   State& s = state_;
@@ -31,7 +43,7 @@ void CalibrationGate::closeWindow(const GateEvidence& evidence, double field_nor
   }
   const double mean = sum[0] / count;
   s.rms_uT = std::sqrt(std::max(0.0, sum[1] / count - mean * mean));
-  s.steady = s.rms_uT < threshold_uT(evidence.noise_sigma_uT) &&
+  s.steady = s.rms_uT < threshold_uT(evidence.noise_sigma_uT, s.shift_uT + mean) &&
              evidence.observability_rad >= params_.min_observability_rad &&
              (params_.max_hard_iron_sigma == 0.0 ||
               evidence.hard_iron_sigma_uT <= params_.max_hard_iron_sigma * field_norm_uT);

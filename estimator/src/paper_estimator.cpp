@@ -31,6 +31,7 @@ PaperEstimatorParams PaperEstimatorParams::literal() {
   p.mag_noise.estimate_at_rest = false;
   p.gate.min_observability_rad = 0.0;
   p.gate.max_hard_iron_sigma = 0.0;
+  p.gate.direction_allowance_deg = 0.0;
   p.fusion.trust_weighted_integrals = false;
   p.fusion.integral_limit = 0.0;
   p.fusion.acc_low_pass_s = 0.0;
@@ -196,7 +197,7 @@ void PaperEstimator::diagnostics(std::span<double> out) const {
   out[i++] = flag(gate_.calibrated());
   out[i++] = flag(bias_tracker_.still());
   out[i++] = gate_.windowRms_uT();
-  out[i++] = gate_.threshold_uT(mag_noise_.sigma_uT());
+  out[i++] = gate_.threshold_uT(mag_noise_.sigma_uT(), diag_.field_norm_uT);
   out[i++] = mag_ekf_.observability();
   out[i++] = diag_.hard_iron_sigma_uT;
   out[i++] = mag_noise_.sigma_uT();

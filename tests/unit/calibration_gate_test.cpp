@@ -1,5 +1,6 @@
 // CalibrationGate: window RMS by hand, opening after stable_time, staying closed while |h| varies,
-// latching, the threshold in units of the noise, the observability and hard-iron requirements,
+// latching, the threshold in units of the noise and its floor from a field-direction allowance
+// (with the spread-to-direction rule it rests on), the observability and hard-iron requirements,
 // and a window in seconds at any rate.
 
 #include "imubench/estimator/calibration_gate.hpp"
@@ -7,6 +8,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
+
+#include <Eigen/Geometry>
 
 namespace imubench {
 namespace {
@@ -18,6 +22,7 @@ CalibrationGateParams gateParams(double window_s, double threshold_sigmas, doubl
   p.stable_time_s = stable_s;
   p.min_observability_rad = 0.0;
   p.max_hard_iron_sigma = 0.0;
+  p.direction_allowance_deg = 0.0;  // the noise rule alone
   return p;
 }
 
@@ -55,7 +60,59 @@ TEST(CalibrationGate, ThresholdIsInUnitsOfTheNoise) {
     bool open = false;
     for (int k = 0; k < 200; ++k) open = gate.update(steadyNorm(k), 0.01, kEvidence);
     EXPECT_EQ(open, sigmas > 1.0) << sigmas;
-    EXPECT_NEAR(gate.threshold_uT(0.1), 0.1 * sigmas, 1e-15);
+    EXPECT_NEAR(gate.threshold_uT(0.1, 54.5), 0.1 * sigmas, 1e-15);
+  }
+}
+
+// Hand-worked: 1 deg in 54.5 uT spreads |h| by 54.5 sin(1 deg) / sqrt 2 = 0.67257 uT RMS; with
+// 0.3 uT of noise, sqrt(0.09 + 0.45235) = 0.73644 uT, above the paper's 5/3 x 0.3 = 0.5. With
+// 0.65 uT in 45 uT: sqrt(0.4225 + 0.55533^2) = 0.85492, below 5/3 x 0.65 = 1.08333, which stands.
+TEST(CalibrationGate, ThresholdIsAtLeastTheSpreadOfTheDirectionAllowance) {
+  CalibrationGateParams params = gateParams(1.0, 5.0 / 3.0, 1.0);
+  params.direction_allowance_deg = 1.0;
+  const CalibrationGate gate(params);
+  EXPECT_NEAR(gate.threshold_uT(0.3, 54.5), 0.73644, 1e-5);
+  EXPECT_NEAR(gate.threshold_uT(0.65, 45.0), 1.08333, 1e-5);
+  params.direction_allowance_deg = 0.0;
+  EXPECT_NEAR(CalibrationGate(params).threshold_uT(0.3, 54.5), 0.5, 1e-15);
+}
+
+// The rule behind the allowance: a residual e left in the calibrated field, as the body turns the
+// field through every direction, spreads |h^| by an RMS of |h| theta / sqrt 2, theta the RMS angle
+// by which it turns the field (to first order in |e| / |h|).
+TEST(CalibrationGate, NormSpreadOverRootTwoFieldIsTheDirectionError) {
+  const double field_uT = 50.0;
+  const Eigen::Vector3d e_uT(0.7, -0.9, 0.4);  // 1.21 uT
+  const int n = 20000;  // field directions on a Fibonacci sphere
+  double sum = 0.0, sum_sq = 0.0, angle_sq = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double z = 1.0 - (2.0 * i + 1.0) / n;
+    const double phi = i * std::numbers::pi * (3.0 - std::sqrt(5.0));
+    const Eigen::Vector3d h = field_uT * Eigen::Vector3d(std::sqrt(1 - z * z) * std::cos(phi), std::sqrt(1 - z * z) * std::sin(phi), z);
+    const Eigen::Vector3d h_hat = h + e_uT;
+    sum += h_hat.norm();
+    sum_sq += h_hat.squaredNorm();
+    const double angle = std::atan2(h.cross(h_hat).norm(), h.dot(h_hat));
+    angle_sq += angle * angle;
+  }
+  const double spread_uT = std::sqrt(sum_sq / n - (sum / n) * (sum / n));
+  const double theta_rad = std::sqrt(angle_sq / n);
+  EXPECT_NEAR(spread_uT, e_uT.norm() / std::sqrt(3.0), 0.01 * spread_uT);
+  EXPECT_NEAR(spread_uT, field_uT * theta_rad / std::sqrt(2.0), 0.01 * spread_uT);
+}
+
+// |h| alternating 54.5 +- 0.6 uT (RMS 0.6) with 0.3 uT of noise: too much for the paper's 0.5 uT,
+// within the 0.736 uT of a 1 deg allowance.
+TEST(CalibrationGate, AllowanceOpensWhatTheNoiseRuleHoldsClosed) {
+  const GateEvidence evidence{0.3, 100.0, 0.0};
+  for (const double allowance_deg : {0.0, 1.0}) {
+    CalibrationGateParams params = gateParams(0.5, 5.0 / 3.0, 0.5);
+    params.direction_allowance_deg = allowance_deg;
+    CalibrationGate gate(params);
+    bool open = false;
+    for (int k = 0; k < 300; ++k) open = gate.update(54.5 + (k % 2 ? 0.6 : -0.6), 0.01, evidence);
+    EXPECT_NEAR(gate.windowRms_uT(), 0.6, 1e-9);
+    EXPECT_EQ(open, allowance_deg > 0.0) << allowance_deg;
   }
 }
 

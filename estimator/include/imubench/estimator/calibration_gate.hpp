@@ -1,6 +1,6 @@
 #pragma once
-// Calibration-done gate (paper section 3.2, algorithm.md section 4), every parameter in seconds or
-// in units of the magnetometer's noise.
+// Calibration-done gate (paper section 3.2, algorithm.md section 4), every parameter in seconds, in
+// units of the magnetometer's noise or as an angle of the field.
 //
 // A sliding window holds the values of |h^| (uT) of the last window_s seconds. Its RMS deviation
 // from the window mean,
@@ -13,6 +13,15 @@
 // EKF's, fixed or estimated at rest): at rest the RMS of |h^| is about sigma_m, so a threshold in
 // uT means something else on every sensor and, for a noise density, at every rate. 5/3 is the
 // paper's 0.5 uT for its 0.3 uT.
+// [decision] ... but never below sqrt(sigma_m^2 + (|h^| sin(direction_allowance_deg) / sqrt 2)^2):
+// the RMS the window shows, in motion, for a calibration whose residual turns the field by that
+// angle (RMS over directions). A residual e (uT) spreads |h^| by e.n, RMS |e|/sqrt 3 over field
+// directions n, and turns the field by |e x n|/|h|, RMS |e| sqrt(2/3)/|h|: so a spread of
+// |h| theta / sqrt 2 is a direction error of theta. A noise rule alone asks more of a quiet sensor
+// than its heading needs (the simulated 0.31 uT in 55 uT: 5/3 sigma_m admits 0.6 deg, so the gate
+// can wait past the shake) and less of a noisy one (BROAD's 0.63-0.67 uT in 41-47 uT:
+// 1.4-1.6 deg). The default 1 deg is the heading accuracy the paper claims; where the noise rule
+// admits more (on every BROAD trial), it stands.
 // [decision] The timer also requires the calibration to be observable and converged (evidence
 // given by the caller, MagEkf):
 //   observability >= min_observability_rad  (MagEkf::observability(): field directions spread
@@ -47,6 +56,7 @@ inline constexpr int kGateBlocks = 2 * kGateWindowBlocks;
 struct CalibrationGateParams {
   double window_s = 1.0;                ///< N: length of the sliding window of |h^| (s); the paper's 100 samples at 100 Hz
   double rms_threshold_sigmas = 5.0 / 3.0;  ///< tau_rmse in units of sigma_m (-); the paper's 0.5 uT for 0.3 uT
+  double direction_allowance_deg = 1.0;  ///< [decision] field-direction error whose |h^| spread tau also admits (deg); 0 = paper
   double stable_time_s = 1.0;           ///< T_stable: how long the RMS must stay below tau (s)
   double min_observability_rad = 0.02;  ///< [decision] least EKF observability for the timer to run (rad); 0 = paper
   double max_hard_iron_sigma = 0.03;    ///< [decision] largest EKF 1-sigma of V over |h^| for the timer to run (-); 0 = no bound (paper)
@@ -57,6 +67,9 @@ struct CalibrationGateParams {
     v.value({"rms_threshold_sigmas", "sigma_m", 1.0, Range::above(0.0),
              "RMS deviation of |h| counted as steady, in units of the magnetometer noise sigma_m"},
             rms_threshold_sigmas);
+    v.value({"direction_allowance_deg", "deg", 1.0, Range::closed(0.0, 30.0),
+             "the threshold is at least the RMS of |h| that a calibration this far off in field direction gives in motion (0: the noise rule alone, paper)"},
+            direction_allowance_deg);
     v.value({"stable_time_s", "s", 1.0, Range::atLeast(0.0), "how long the RMS must stay below the threshold"},
             stable_time_s);
     v.value({"min_observability_rad", "rad", 1.0, Range::atLeast(0.0),
@@ -105,8 +118,8 @@ class CalibrationGate {
   bool calibrated() const { return state_.calibrated; }
   /// RMS deviation of the window from its mean (uT); 0 until the window is full.
   double windowRms_uT() const { return state_.rms_uT; }
-  /// tau in uT for a noise sigma_m.
-  double threshold_uT(double noise_sigma_uT) const { return params_.rms_threshold_sigmas * noise_sigma_uT; }
+  /// tau in uT for a noise sigma_m and a field of |h^| = field_norm_uT.
+  double threshold_uT(double noise_sigma_uT, double field_norm_uT) const;
   const CalibrationGateParams& params() const { return params_; }
   const State& state() const { return state_; }
   void setState(const State& state) { state_ = state; }
@@ -115,6 +128,7 @@ class CalibrationGate {
   void closeWindow(const GateEvidence& evidence, double field_norm_uT);
 
   CalibrationGateParams params_;
+  double spread_per_field_;  ///< sin(direction_allowance) / sqrt 2: the allowed RMS of |h^| per uT of field
   State state_;
 };
 
