@@ -1,7 +1,7 @@
 // CalibrationGate: window RMS by hand, opening after stable_time, staying closed while |h| varies,
 // latching, the threshold in units of the noise and its floor from a field-direction allowance
 // (with the spread-to-direction rule it rests on), the observability and hard-iron requirements,
-// and a window in seconds at any rate.
+// and a window in seconds at any rate; the window's blocks visited from the latest back.
 
 #include "imubench/estimator/calibration_gate.hpp"
 
@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -31,6 +32,28 @@ const GateEvidence kEvidence{0.1, 100.0, 0.0};
 
 // alternating 54.5 +- 0.1 uT: window RMS exactly 0.1 uT for an even window
 double steadyNorm(int k) { return 54.5 + (k % 2 ? 0.1 : -0.1); }
+
+TEST(TimeBlocks, VisitLatestGoesBackFromTheLatestAcrossTheRingsWrap) {
+  // blocks of one reading each, numbered by the reading: before, at and after the ring fills and wraps
+  TimeBlocks<double, 4> blocks(0.0);
+  for (int n = 1; n <= 11; ++n) {
+    ASSERT_TRUE(blocks.add(static_cast<double>(n), 1.0, 1.0));
+    std::vector<double> visited;
+    blocks.visitLatest([&](const TimeBlocks<double, 4>::Block& b) {
+      visited.push_back(b.sum);
+      return true;
+    });
+    ASSERT_EQ(visited.size(), static_cast<std::size_t>(std::min(n, 4))) << n;
+    for (std::size_t age = 0; age < visited.size(); ++age) {
+      EXPECT_EQ(visited[age], blocks.closed(static_cast<int>(age)).sum) << n;
+      EXPECT_EQ(visited[age], static_cast<double>(n) - static_cast<double>(age)) << n;
+    }
+    // a visit that stops after two blocks sees only those
+    int seen = 0;
+    blocks.visitLatest([&](const TimeBlocks<double, 4>::Block&) { return ++seen < 2; });
+    EXPECT_EQ(seen, std::min(n, 2)) << n;
+  }
+}
 
 TEST(CalibrationGate, WindowRmsByHand) {
   // at 100 Hz a 0.04 s window holds 4 readings (each its own block)

@@ -60,9 +60,15 @@ class TimeBlocks {
   const Block& closed(int age) const { return ring_[(head_ - 1 - age + 2 * kBlocks) % kBlocks]; }
   /// visit(block) on the closed blocks from the latest back, until it returns false (the same
   /// order as closed(0), closed(1), ..., without a division a block).
+  /// Two straight runs down the ring (head_ - 1 to 0, then the wrapped part from the end), no
+  /// index wrapping a block.
   template <class Visit>
   void visitLatest(Visit&& visit) const {
-    for (int n = 0, i = (head_ + kBlocks - 1) % kBlocks; n < filled_; ++n, i = i == 0 ? kBlocks - 1 : i - 1) {
+    const int recent = std::min(filled_, head_);
+    for (int i = head_ - 1; i >= head_ - recent; --i) {
+      if (!visit(ring_[i])) return;
+    }
+    for (int i = kBlocks - 1; i >= kBlocks - (filled_ - recent); --i) {
       if (!visit(ring_[i])) return;
     }
   }
