@@ -21,9 +21,11 @@ void integrate(Eigen::Vector3d& integral, const Eigen::Vector3d& e, double weigh
 /// f̄_B carried into this step's body frame by the rate over dt, then (fresh usable reading)
 /// low-passed towards it. Returns f̄_B, or nullptr while it holds no reading.
 const Eigen::Vector3d* lowPassedForce(const ComplementaryCoeffs& c, const Eigen::Vector3d& omega_B,
-                                      const Eigen::Vector3d* f_B, double dt_s, double acc_dt_s,
-                                      ComplementaryState& s) {
-  if (s.f_low_started) s.f_low_B = quaternionFromVector(omega_B * dt_s).conjugate() * s.f_low_B;
+                                      const Eigen::Quaterniond* turn_B, const Eigen::Vector3d* f_B, double dt_s,
+                                      double acc_dt_s, ComplementaryState& s) {
+  if (s.f_low_started) {
+    s.f_low_B = (turn_B != nullptr ? *turn_B : quaternionFromVector(omega_B * dt_s)).conjugate() * s.f_low_B;
+  }
   if (f_B != nullptr && usableDirection(*f_B)) {
     if (!s.f_low_started) {
       s.f_low_B = *f_B;
@@ -83,11 +85,11 @@ Eigen::Vector3d integralCorrection(const ComplementaryCoeffs& c, const Complemen
 void complementaryStep(const ComplementaryCoeffs& c, const Eigen::Vector3d& omega_B,
                        const Eigen::Vector3d* f_B, const Eigen::Vector3d* h_B, double dt_s,
                        const CorrectionIntervals& intervals, ComplementaryState& s,
-                       ComplementaryDiagnostics& d) {
+                       ComplementaryDiagnostics& d, const Eigen::Quaterniond* turn_B) {
   d = ComplementaryDiagnostics{};
   if (!(dt_s > 0.0)) return;
   Eigen::Vector3d omega_c_B = Eigen::Vector3d::Zero();
-  if (c.acc_low_pass_s > 0.0) f_B = lowPassedForce(c, omega_B, f_B, dt_s, intervals.acc_s, s);
+  if (c.acc_low_pass_s > 0.0) f_B = lowPassedForce(c, omega_B, turn_B, f_B, dt_s, intervals.acc_s, s);
 
   // accelerometer: error at the previous attitude, trust (8, 9), PI term (10)
   if (f_B != nullptr) {

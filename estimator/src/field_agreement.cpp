@@ -9,10 +9,8 @@
 
 namespace imubench {
 
-void fieldAgreementPredict(const Eigen::Vector3d& omega_B, double dt_s, FieldAgreementState& state) {
-  if (state.has_reference && dt_s > 0.0) {
-    state.u_B = (quaternionFromVector(omega_B * dt_s).conjugate() * state.u_B).normalized();
-  }
+void fieldAgreementPredict(const Eigen::Quaterniond& turn_B, FieldAgreementState& state) {
+  if (state.has_reference) state.u_B = (turn_B.conjugate() * state.u_B).normalized();
 }
 
 bool fieldAgreementCheck(const FieldAgreementParams& params, const Eigen::Vector3d& h_B,

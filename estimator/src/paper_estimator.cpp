@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 
+#include "imubench/estimator/quaternion.hpp"
+
 namespace imubench {
 namespace {
 
@@ -158,7 +160,10 @@ void PaperEstimator::step(const ImuSample& sample, double dt_s) {
   // 5. complementary filter (eqs. 8-11); six-axis until the gate opens
   ComplementaryCoeffs coeffs = fusion_coeffs_;
   coeffs.field_norm_uT = fusion_.field_norm_ref_uT;
-  fieldAgreementPredict(omega_B, checked.dt_s, fusion_.field_agreement);
+  // the body's turn over the step: the field-agreement test and the low-passed force both carry a
+  // vector by it (one sine and cosine for the two)
+  const Eigen::Quaterniond turn_B = quaternionFromVector(omega_B * checked.dt_s);
+  if (checked.dt_s > 0.0) fieldAgreementPredict(turn_B, fusion_.field_agreement);
   if (gate_.calibrated() && field_B != nullptr) coeffs.xi_m_factor = rejectionWeight(h_B, omega_B, checked.mag_dt_s);
   const bool catching_up = fusion_.catch_up_remaining_s > 0.0;
   const Eigen::Vector3d integral_m_before = fusion_.filter.integral_m_B;
@@ -168,7 +173,7 @@ void PaperEstimator::step(const ImuSample& sample, double dt_s) {
     fusion_.catch_up_remaining_s -= checked.dt_s;
   }
   complementaryStep(coeffs, omega_B, checked.acc_B, gate_.calibrated() ? field_B : nullptr, checked.dt_s,
-                    {checked.acc_dt_s, checked.mag_dt_s}, fusion_.filter, diag_.fusion);
+                    {checked.acc_dt_s, checked.mag_dt_s}, fusion_.filter, diag_.fusion, &turn_B);
   if (catching_up) fusion_.filter.integral_m_B = integral_m_before;  // an initial offset is no gyro bias
 
   if (fusion_.heading_reset_pending && field_usable &&

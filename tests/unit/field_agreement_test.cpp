@@ -70,7 +70,7 @@ TEST(FieldAgreement, ABodyTurningInAConstantFieldAgrees) {
   double worst = 0.0;
   for (int k = 0; k < 1000; ++k) {
     q = integrateBodyRate(q, omega_B, dt);
-    fieldAgreementPredict(omega_B, dt, s);
+    fieldAgreementPredict(quaternionFromVector(omega_B * dt), s);
     const Eigen::Vector3d h_B = q.conjugate() * m_W;
     const Eigen::Vector3d up_B = q.conjugate() * kUp;
     ASSERT_TRUE(fieldAgreementCheck(p, h_B, up_B, 0.0, s)) << k;
@@ -98,7 +98,7 @@ TEST(FieldAgreement, AFieldTurnedInTheWorldIsFlaggedAndAgreesOnceItTurnsBack) {
     if (t >= 1.5 && t < 6.5) turn_deg = 30.0;
     if (t >= 6.5 && t < 7.0) turn_deg = 30.0 - 60.0 * (t - 6.5);
     const Eigen::Vector3d h_B = Eigen::AngleAxisd(turn_deg * kDegToRad, kUp) * m_W;
-    fieldAgreementPredict(Eigen::Vector3d::Zero(), dt, s);
+    fieldAgreementPredict(Eigen::Quaterniond::Identity(), s);  // the module holds still
     if (fieldAgreementCheck(p, h_B, kUp, 0.3, s)) {
       fieldAgreementAccept(p, h_B, dt, s);
     } else {

@@ -172,10 +172,12 @@ struct CorrectionIntervals {
 /// step (I_a frozen); h_B == nullptr: no field term (six-axis, or no fresh field; I_m frozen).
 /// The proportional and integral terms of each reading are weighted by its interval over dt_s.
 /// dt_s = 0 changes nothing. Never throws; unusable f_B / h_B are skipped and flagged in d.
+/// turn_B: quaternionFromVector(omega_B dt_s) if the caller has it already (nullptr: computed here
+/// when the low-passed force needs it).
 void complementaryStep(const ComplementaryCoeffs& c, const Eigen::Vector3d& omega_B,
                        const Eigen::Vector3d* f_B, const Eigen::Vector3d* h_B, double dt_s,
                        const CorrectionIntervals& intervals, ComplementaryState& s,
-                       ComplementaryDiagnostics& d);
+                       ComplementaryDiagnostics& d, const Eigen::Quaterniond* turn_B = nullptr);
 
 /// The same with every reading fresh: both intervals equal dt_s.
 inline void complementaryStep(const ComplementaryCoeffs& c, const Eigen::Vector3d& omega_B,

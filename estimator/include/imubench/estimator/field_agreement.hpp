@@ -29,6 +29,7 @@
 // are the tests for those.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "imubench/core/params.hpp"
 
@@ -60,8 +61,9 @@ struct FieldAgreementState {
   double angle_rad = 0.0;                         ///< α of the last reading (rad)
 };
 
-/// Carry u_B by the body rate over dt_s (every step, fresh field or not).
-void fieldAgreementPredict(const Eigen::Vector3d& omega_B, double dt_s, FieldAgreementState& state);
+/// Carry u_B by the body's turn over a step (every step with dt > 0, fresh field or not): turn_B =
+/// quaternionFromVector(omega_B dt), which the caller shares with its other users.
+void fieldAgreementPredict(const Eigen::Quaterniond& turn_B, FieldAgreementState& state);
 
 /// Compare a fresh reading with u_B in the plane normal to up_B (unit, the estimated up direction in
 /// the body frame), σ_m = sigma_uT: true if it agrees (or there is nothing to compare with, or the
