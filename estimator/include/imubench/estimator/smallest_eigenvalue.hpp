@@ -21,7 +21,7 @@ inline double smallestEigenvalueAbove(const Eigen::Matrix4d& M, double lower_bou
   double l = std::max(lower_bound, 0.0);
   for (int it = 0; it < 100; ++it) {
     // A = M - l I = L D L^T (unit lower L); positive pivots while l is below lambda_min
-    double L[4][4] = {}, d[4];
+    double L[4][4], d[4];  // only the entries below the diagonal are read, each after it is set
     for (int j = 0; j < 4; ++j) {
       double dj = M(j, j) - l;
       for (int k = 0; k < j; ++k) dj -= L[j][k] * L[j][k] * d[k];
@@ -35,7 +35,7 @@ inline double smallestEigenvalueAbove(const Eigen::Matrix4d& M, double lower_bou
     }
     // tr(A^-1) = sum_i |row i of L^-1|^2 / d_i, with X = L^-1 unit lower triangular
     double trace_inverse = 0.0;
-    double X[4][4] = {};
+    double X[4][4];  // likewise, and the diagonal
     for (int i = 0; i < 4; ++i) {
       X[i][i] = 1.0;
       double row = 1.0;
