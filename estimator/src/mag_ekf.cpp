@@ -69,20 +69,22 @@ Eigen::Vector3d forwardSolve(const Eigen::Matrix3d& L, const Eigen::Vector3d& r)
   return y;
 }
 
-/// Column j of P -= G G^T from row j & ~1 down (fixed sizes: Eigen unrolls and vectorises them);
-/// the rows above j come from the mirror.
+/// Column j of P -= G G^T from row j & ~1 down (fixed sizes: Eigen unrolls and vectorises them),
+/// then its rows above j copied from row j, whose columns are done by then.
 template <int j>
 void subtractOuterProductColumn(const Matrix15x3& G, Matrix15& P) {
   constexpr int row = j & ~1, n = 15 - row;
   P.col(j).segment<n>(row) -= G.col(0).segment<n>(row) * G(j, 0) + G.col(1).segment<n>(row) * G(j, 1) +
                               G.col(2).segment<n>(row) * G(j, 2);
+  if constexpr (j > 0) P.col(j).head<j>() = P.row(j).head<j>().transpose();
 }
 
-/// P -= G G^T on the lower triangle, mirrored onto the upper one: P stays exactly symmetric.
+/// P -= G G^T on the lower triangle, mirrored onto the upper one column by column (a fixed-size
+/// copy, which costs half of a triangular assignment from P^T): P stays exactly symmetric.
+/// noinline: inlined into update() the unrolled columns compile to some 900 instructions more.
 template <std::size_t... J>
-void subtractOuterProduct(const Matrix15x3& G, Matrix15& P, std::index_sequence<J...>) {
+[[gnu::noinline]] void subtractOuterProduct(const Matrix15x3& G, Matrix15& P, std::index_sequence<J...>) {
   (subtractOuterProductColumn<static_cast<int>(J)>(G, P), ...);
-  P.triangularView<Eigen::StrictlyUpper>() = P.transpose();
 }
 
 }  // namespace
