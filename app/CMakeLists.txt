@@ -26,6 +26,7 @@ add_library(imubench_app STATIC
   src/yaml_writer.cpp
   src/params_doc.cpp
   src/csv.cpp
+  src/estimate_csv.cpp
   src/numeric_csv.cpp
   src/json.cpp
   src/run_folder.cpp

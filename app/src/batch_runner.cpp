@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -71,14 +72,17 @@ class SharedStage {
 
 BatchOutcome finish(const Scenario& scenario, const Measurement& m, const std::filesystem::path& keep_dir, bool plots) {
   BatchOutcome out;
-  const Estimates estimates = estimateAndScore(scenario, m, 1);
+  // a kept run's folder first: its estimators stream their est_*.csv into it
+  std::optional<RunFolder> folder;
+  if (!keep_dir.empty()) folder.emplace(keep_dir, true);
+  const Estimates estimates =
+      estimateAndScore(scenario, m, 1, folder ? EstimateOutput{folder->dir(), plots} : EstimateOutput{});
   out.metrics = runMetrics(scenario, m, estimates);
   if (!estimates.ellipsoid.fit.ok) out.not_run.emplace_back("ellipsoid_fit", "refused: " + estimates.ellipsoid.fit.refusal);
   for (const auto& d : estimates.disabled) out.not_run.emplace_back(d.spec.name, d.reason);
-  if (!keep_dir.empty()) {
-    RunFolder folder(keep_dir, true);
-    writeRunFiles(folder.dir(), scenario, m, estimates, plots, 1);
-    folder.commit();
+  if (folder) {
+    writeRunFiles(folder->dir(), scenario, m, estimates, plots, 1);
+    folder->commit();
   }
   return out;
 }

@@ -39,6 +39,16 @@ std::vector<eval::Series> channelSeries(const std::vector<EstimatorResult>& resu
   return series;
 }
 
+const std::vector<std::string>& figureChannels() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n = calibrationChannels();  // the final calibration's point clouds
+    for (const char* axis : {"x", "y", "z"}) n.push_back(std::string("gyro_bias_") + axis + "_radps");
+    n.insert(n.end(), {"xi_a", "xi_m", "field_norm_uT", "observability_rad"});
+    return n;
+  }();
+  return names;
+}
+
 std::vector<double> sampleTimes(const TruthStream& truth) {
   std::vector<double> t(truth.size());
   for (std::size_t k = 0; k < truth.size(); ++k) t[k] = truth[k].t_s;

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <string_view>
 #include <utility>
 
 #include "imubench/app/errors.hpp"
+#include "imubench/app/run.hpp"
 #include "imubench/app/yaml_reader.hpp"
 #include "imubench/core/format.hpp"
 
@@ -14,17 +16,19 @@ namespace imubench::app {
 namespace {
 
 // Memory model of a run, set against the peak RSS (/usr/bin/time) of paper_desk_rotation_9axis
-// (67,001 samples, 8 estimators, 118 channels: 203 MB, estimated 335 MB) and static_long (720,001
-// samples, 1 estimator, 8 channels: 477 MB, estimated 703 MB), both with their PNGs: the truth
-// (144 bytes a sample), the imu stream (88) and the sensor truth (89) for the whole run, scoring
-// and figure transients, and per estimator its estimate, channels and scores. Figures keep
-// decimated series only (eval::decimateForPlot). It errs high (by about half) rather than low.
+// (67,001 samples, 8 estimators, 40 channels kept: 149 MB, estimated 252 MB) and static_long
+// (720,001 samples, 1 estimator, no channel kept: 383 MB, estimated 611 MB), both with their PNGs:
+// the truth (160 bytes a sample), the imu stream (88) and the sensor truth (89) for the whole run,
+// scoring and figure transients, and per estimator its estimate, the channels it keeps in memory
+// (keptInMemory(): its est_*.csv is streamed, the other channels are never held) and scores.
+// Figures keep decimated series only (eval::decimateForPlot). It errs high (by about 60 %)
+// rather than low.
 constexpr double kBaseBytes = 64e6;                  // the process before the run: libraries, model
 constexpr double kBytesPerSample = 560.0;            // truth, imu, sensor truth, scoring transients
 constexpr double kBytesPerEstimatorSample = 200.0;   // q, heading errors, scores, an Euler figure's angles
-constexpr double kBytesPerChannelSample = 16.0;      // a diagnostic value and its copy for scoring
+constexpr double kBytesPerChannelSample = 16.0;      // a kept diagnostic value and its copy for scoring
 constexpr double kBytesPerSegment = 1024.0;          // expanded timeline and its seeded data
-constexpr double kChannelsUnknown = 32.0;            // channel count assumed when not constructed
+constexpr double kChannelsUnknown = 32.0;            // kept channels assumed when not constructed
 constexpr double kSecondsPerPhysicsStep = 2.2e-6;    // random_handling.yaml, README
 constexpr double kLeastSamples = 2.0;                // one interval: the estimators' first dt
 
@@ -43,9 +47,12 @@ std::string durationText(double seconds) {
 /// An exact integer while it is one (below 2^53), else three digits.
 std::string countText(double n) { return formatNumber(n < 9e15 ? "%.0f" : "%.3g", n); }
 
+/// The channels of spec a run keeps in memory (keptInMemory(), with plots: the larger count).
 double channelsOf(const EstimatorSpec& spec, bool construct) {
   if (!construct) return kChannelsUnknown;
-  return static_cast<double>(makeEstimator(spec)->diagnosticNames().size());
+  const auto names = makeEstimator(spec)->diagnosticNames();
+  return static_cast<double>(
+      std::count_if(names.begin(), names.end(), [](std::string_view name) { return keptInMemory(std::string(name), true); }));
 }
 
 RunCost estimate(const Scenario& scenario, bool construct_estimators) {

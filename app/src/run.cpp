@@ -6,12 +6,14 @@
 #include <cstdio>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <stdexcept>
 #include <utility>
 
 #include "imubench/app/calibration_figures.hpp"
 #include "imubench/app/csv.hpp"
+#include "imubench/app/estimate_csv.hpp"
 #include "imubench/app/figure_jobs.hpp"
 #include "imubench/app/json.hpp"
 #include "imubench/app/parallel.hpp"
@@ -19,6 +21,7 @@
 #include "imubench/app/preflight.hpp"
 #include "imubench/app/run_figures.hpp"
 #include "imubench/app/run_folder.hpp"
+#include "imubench/app/sample_digits.hpp"
 #include "imubench/app/summary.hpp"
 #include "imubench/core/format.hpp"
 #include "imubench/estimator/quaternion.hpp"
@@ -38,20 +41,6 @@ std::string fixed(double x, int decimals) {
   char buf[48];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, x);
   return buf;
-}
-
-/// [decision] Truth and estimates per sample carry 12 significant digits: 5e-13 relative, three
-/// orders of magnitude inside the 1e-9 relative to which the figures recomputed from these files
-/// are checked, at 40 % of the instructions of the shortest round-trip text (callgrind: 250
-/// against 660 a number). The time, the column every file of a run is joined on, and imu.csv, the
-/// input a replay reads back, stay in full.
-constexpr int kSampleDigits = 12;
-
-/// Digits for a per-sample file: column 0 (t) in full, every other column kSampleDigits.
-std::vector<int> sampleDigits(std::size_t columns) {
-  std::vector<int> digits(columns, kSampleDigits);
-  digits.front() = 0;
-  return digits;
 }
 
 void writeImuCsv(const fs::path& path, const ImuStream& imu) {
@@ -99,20 +88,70 @@ std::unique_ptr<Progress> stageProgress(const RunOptions& options, Clock::time_p
   return progress;
 }
 
+/// The channels the scores read: scoreEstimator(), scoreDisturbances() and summary.md's six-axis
+/// warning.
+const std::vector<std::string>& scoredChannels() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n = calibrationChannels();
+    n.insert(n.end(), {"field_norm_uT", "xi_m", "mag_calibrated"});
+    return n;
+  }();
+  return names;
+}
+
+/// Steps a fresh estimator of spec over imu, the step into sample k being dt_s(k). Keeps the
+/// estimates and the channels keep(name) accepts, and writes every sample's full row to csv_path
+/// as it goes (if not empty): the channels left out are never held for the whole run.
+template <class StepDt, class Keep>
+EstimatorResult stepEstimator(const EstimatorSpec& spec, const ImuStream& imu, StepDt dt_s, Keep keep,
+                              const fs::path& csv_path, Progress* progress) {
+  EstimatorResult r;
+  r.spec = spec;
+  const auto estimator = makeEstimator(spec);
+  estimator->reset();
+  std::vector<std::string> names;
+  std::vector<std::size_t> kept;  // indices into names
+  for (const auto name : estimator->diagnosticNames()) {
+    names.emplace_back(name);
+    if (!keep(names.back())) continue;
+    kept.push_back(names.size() - 1);
+    r.diagnostic_names.push_back(names.back());
+  }
+  std::optional<EstimateCsv> csv;
+  if (!csv_path.empty()) csv.emplace(csv_path, names);
+  const std::size_t m = kept.size();
+  std::vector<double> row(names.size());
+  r.q_WB.resize(imu.size());
+  r.diagnostics.resize(imu.size() * m);
+  for (std::size_t k = 0; k < imu.size(); ++k) {
+    estimator->step(imu[k], dt_s(k));
+    r.q_WB[k] = estimator->q_WB();
+    estimator->diagnostics(std::span<double>(row));
+    for (std::size_t j = 0; j < m; ++j) r.diagnostics[k * m + j] = row[kept[j]];
+    if (csv) csv->row(imu[k].t_s, r.q_WB[k], row);
+    if (progress != nullptr && (k + 1) % kProgressChunk == 0) progress->advance(kProgressChunk);
+  }
+  if (progress != nullptr) progress->advance(imu.size() % kProgressChunk);
+  if (csv) csv->close();
+  return r;
+}
+
+/// dt = t[k] - t[k-1], the first nominal_dt_s.
+auto stampSteps(const ImuStream& imu, double nominal_dt_s) {
+  return [&imu, nominal_dt_s](std::size_t k) { return k == 0 ? nominal_dt_s : imu[k].t_s - imu[k - 1].t_s; };
+}
+
+bool every(const std::string&) { return true; }
+
 }  // namespace
 
 const char* softwareVersion() { return IMUBENCH_VERSION_STRING; }
 
 void writeEstimateCsv(const fs::path& path, const ImuStream& imu, const EstimatorResult& r) {
-  std::vector<std::string> columns = {"t", "q_w", "q_x", "q_y", "q_z", "heading_deg"};
-  columns.insert(columns.end(), r.diagnostic_names.begin(), r.diagnostic_names.end());
-  CsvWriter csv(path, columns, sampleDigits(columns.size()));
+  EstimateCsv csv(path, r.diagnostic_names);
   const std::size_t m = r.diagnostic_names.size();
   for (std::size_t k = 0; k < r.q_WB.size(); ++k) {
-    const Eigen::Quaterniond& q = r.q_WB[k];
-    csv << imu[k].t_s << q.w() << q.x() << q.y() << q.z() << headingRad(q) * kRadToDeg;
-    for (std::size_t j = 0; j < m; ++j) csv << r.diagnostics[k * m + j];
-    csv.endRow();
+    csv.row(imu[k].t_s, r.q_WB[k], std::span<const double>(r.diagnostics.data() + k * m, m));
   }
   csv.close();
 }
@@ -151,29 +190,12 @@ std::string sixAxisWarning(const std::string& name, double calibrated_fraction, 
 
 EstimatorResult runEstimator(const EstimatorSpec& spec, const ImuStream& imu, double nominal_dt_s,
                              Progress* progress) {
-  std::vector<double> dt_s(imu.size(), nominal_dt_s);
-  for (std::size_t k = 1; k < imu.size(); ++k) dt_s[k] = imu[k].t_s - imu[k - 1].t_s;
-  return runEstimator(spec, imu, dt_s, progress);
+  return stepEstimator(spec, imu, stampSteps(imu, nominal_dt_s), every, {}, progress);
 }
 
 EstimatorResult runEstimator(const EstimatorSpec& spec, const ImuStream& imu, std::span<const double> dt_s,
                              Progress* progress) {
-  EstimatorResult r;
-  r.spec = spec;
-  const auto estimator = makeEstimator(spec);
-  estimator->reset();
-  for (const auto name : estimator->diagnosticNames()) r.diagnostic_names.emplace_back(name);
-  const std::size_t m = r.diagnostic_names.size();
-  r.q_WB.resize(imu.size());
-  r.diagnostics.resize(imu.size() * m);
-  for (std::size_t k = 0; k < imu.size(); ++k) {
-    estimator->step(imu[k], dt_s[k]);
-    r.q_WB[k] = estimator->q_WB();
-    estimator->diagnostics(std::span<double>(r.diagnostics.data() + k * m, m));
-    if (progress != nullptr && (k + 1) % kProgressChunk == 0) progress->advance(kProgressChunk);
-  }
-  if (progress != nullptr) progress->advance(imu.size() % kProgressChunk);
-  return r;
+  return stepEstimator(spec, imu, [dt_s](std::size_t k) { return dt_s[k]; }, every, {}, progress);
 }
 
 const std::vector<std::string>& calibrationChannels() {
@@ -365,23 +387,34 @@ Measurement measureSensor(const Scenario& scenario, TruthStream truth) {
   return m;
 }
 
+bool keptInMemory(const std::string& channel, bool plots) {
+  const auto in = [&channel](const std::vector<std::string>& list) {
+    return std::find(list.begin(), list.end(), channel) != list.end();
+  };
+  return in(scoredChannels()) || (plots && in(figureChannels()));
+}
+
 std::vector<EstimatorResult> runEstimators(const Scenario& scenario, const Measurement& m,
-                                           const EllipsoidFitResult& fit, unsigned threads, Progress* progress) {
+                                           const EllipsoidFitResult& fit, unsigned threads, Progress* progress,
+                                           const EstimateOutput& output) {
   const std::vector<EstimatorSpec> specs = withFixedCalibration(scenario.estimators, fit).run;
   const double nominal_dt_s = 1.0 / scenario.simulation.sample_rate_hz;
+  const auto keep = [&output](const std::string& name) { return keptInMemory(name, output.plots); };
   std::vector<EstimatorResult> results(specs.size());
   parallelFor(specs.size(), threads, [&](std::size_t i) {
-    results[i] = runEstimator(specs[i], m.imu, nominal_dt_s, progress);
+    const fs::path csv = output.csv_dir.empty() ? fs::path() : output.csv_dir / ("est_" + specs[i].name + ".csv");
+    results[i] = stepEstimator(specs[i], m.imu, stampSteps(m.imu, nominal_dt_s), keep, csv, progress);
     scoreEstimator(results[i], m.truth, m.imu, m.sensor_truth, scenario.evaluation, scenario.calibration_window);
     scoreDisturbances(results[i], m.truth, scenario.disturbances, scenario.evaluation);
   });
   return results;
 }
 
-Estimates estimateAndScore(const Scenario& scenario, const Measurement& m, unsigned threads) {
+Estimates estimateAndScore(const Scenario& scenario, const Measurement& m, unsigned threads,
+                           const EstimateOutput& output) {
   Estimates e;
   e.ellipsoid = fitEllipsoidBaseline(m.truth, m.imu, m.sensor_truth, scenario.evaluation, scenario.calibration_window);
-  e.estimators = runEstimators(scenario, m, e.ellipsoid.fit, threads);
+  e.estimators = runEstimators(scenario, m, e.ellipsoid.fit, threads, nullptr, output);
   e.disabled = withFixedCalibration(scenario.estimators, e.ellipsoid.fit).disabled;
   return e;
 }
@@ -393,9 +426,6 @@ std::vector<std::string> writeRunFiles(const fs::path& dir, const Scenario& scen
   std::vector<std::function<void()>> jobs;
   jobs.emplace_back([&] { writeImuCsv(dir / "imu.csv", m.imu); });
   jobs.emplace_back([&] { writeTruthCsv(dir / "truth.csv", m.truth, m.sensor_truth); });
-  for (const auto& r : e.estimators) {
-    jobs.emplace_back([&] { writeEstimateCsv(dir / ("est_" + r.spec.name + ".csv"), m.imu, r); });
-  }
   if (plots_wanted) {
     FigureJobs figures(dir, plots, jobs);
     addRunFigures(scenario, m.truth, m.sensor_truth, e.estimators, e.ellipsoid, figures);
@@ -465,7 +495,8 @@ RunResult runScenario(const Scenario& scenario, const RunOptions& options, std::
   estimates.disabled = withFixedCalibration(scenario.estimators, ellipsoid.fit).disabled;
   for (const auto& d : estimates.disabled) progress << "  warning: " << d.spec.name << " does not run: " << d.reason << "\n";
   live = stageProgress(options, run_start, "estimators", scenario.estimators.size() * measurement.imu.size());
-  estimates.estimators = runEstimators(scenario, measurement, ellipsoid.fit, threads, live.get());
+  estimates.estimators =
+      runEstimators(scenario, measurement, ellipsoid.fit, threads, live.get(), {folder.dir(), options.plots});
   stages.push_back({"estimate_and_score", secondsSince(t0)});
   live.reset();
   progress << "  estimators: " << estimates.estimators.size() << " on "

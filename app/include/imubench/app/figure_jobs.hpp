@@ -41,6 +41,10 @@ eval::Series lineSeries(std::string name, std::vector<double> x, std::vector<dou
 std::vector<eval::Series> channelSeries(const std::vector<EstimatorResult>& results, const std::vector<double>& t,
                                         const std::string& channel, const std::string& label);
 
+/// The diagnostic channels the figures of a run read (run_figures, calibration_figures): a run keeps
+/// them in memory only when it draws.
+const std::vector<std::string>& figureChannels();
+
 /// The sample times of a truth stream (s).
 std::vector<double> sampleTimes(const TruthStream& truth);
 

@@ -3,8 +3,9 @@
 //   truth source     simulateHandling(): MuJoCo truth of the handling; truthOnHandling(): the
 //                    scenario's labelled disturbances on it
 //   device/sensor    measureSensor(): the sensor model, its truth, the kept samples
-//   estimators       estimateAndScore(): the ellipsoid fit, every estimator, scored against truth
-//   writers          writeRunFiles(): CSVs, metrics.json, summary.md, resolved.yaml, PNGs
+//   estimators       estimateAndScore(): the ellipsoid fit, every estimator, scored against truth;
+//                    each streams its est_<name>.csv as it steps and keeps only what is scored
+//   writers          writeRunFiles(): imu.csv, truth.csv, metrics.json, summary.md, resolved.yaml, PNGs
 // runScenario() chains them into an atomically committed run folder. Batches (sweeps, Monte
 // Carlo) call the stages themselves, so a handling simulated once serves many devices and noises.
 //
@@ -57,7 +58,9 @@ class Progress;
 struct EstimatorResult {
   EstimatorSpec spec;
   std::vector<Eigen::Quaterniond> q_WB;        ///< estimate after each sample
-  std::vector<std::string> diagnostic_names;   ///< the estimator's diagnosticNames()
+  /// The channels held in memory: every one of the estimator's diagnosticNames() (runEstimator),
+  /// or in a run only those its scores and figures read (runEstimators; its est_*.csv has them all)
+  std::vector<std::string> diagnostic_names;
   std::vector<double> diagnostics;             ///< row-major: sample k, channel j at k * names + j
   std::vector<double> heading_error_signed_rad;  ///< yaw of the error quaternion per sample
   /// NaN, zero or non-unit quaternions among q_WB (eval::isValidEstimate()); with any, every
@@ -76,7 +79,7 @@ struct EstimatorResult {
   /// Heading error and xi_m per labelled magnetic disturbance window (scenarios with disturbances).
   std::optional<eval::DisturbanceScore> disturbances;
 
-  /// One diagnostic channel over the run (empty if the estimator has no such channel).
+  /// One diagnostic channel over the run (empty if the result does not hold it: diagnostic_names).
   std::vector<double> channel(const std::string& name) const;
   /// "1100 invalid estimates (NaN, zero or non-unit quaternions) from t = 0.01 s", "" if none.
   std::string invalidText() const;
@@ -102,7 +105,7 @@ EstimatorResult runEstimator(const EstimatorSpec& spec, const ImuStream& imu, do
 EstimatorResult runEstimator(const EstimatorSpec& spec, const ImuStream& imu, std::span<const double> dt_s,
                              Progress* progress = nullptr);
 
-/// est_<name>.csv: t (of imu), q_w, q_x, q_y, q_z, heading_deg and the diagnostics, one row per sample.
+/// est_<name>.csv (estimate_csv.hpp) of a result that holds every channel (runEstimator()).
 void writeEstimateCsv(const std::filesystem::path& path, const ImuStream& imu, const EstimatorResult& result);
 
 /// The channels of V^ (hard_iron_{x,y,z}_uT) then W^ row-major (soft_iron_<row><col>).
@@ -198,18 +201,32 @@ struct Estimates {
   std::vector<DisabledEstimator> disabled;  ///< those that could not (withFixedCalibration)
 };
 
+/// Where the estimators of a run write est_<name>.csv as they step, and whether its figures will be
+/// drawn: together they decide which diagnostic channels a result keeps in memory.
+struct EstimateOutput {
+  std::filesystem::path csv_dir;  ///< an existing folder; empty: no est_*.csv
+  bool plots = false;             ///< keep the channels the figures read (figureChannels()) too
+};
+
+/// True if a run keeps a diagnostic channel of its estimators in memory: its scores read it (the
+/// calibration channels, field_norm_uT, xi_m, mag_calibrated), or plots and a figure does.
+bool keptInMemory(const std::string& channel, bool plots);
+
 /// Every estimator of the scenario that can run on the measurement, scored; the *_ellipsoid ones
 /// read the magnetometer through fit and are left out if it refused (withFixedCalibration). Up to
 /// `threads` threads; the results do not depend on it. progress, if given, counts estimators times
-/// samples.
+/// samples. Each estimator streams its est_<name>.csv into output.csv_dir, every channel, and keeps
+/// only the channels its scores (and, with output.plots, the figures) read.
 std::vector<EstimatorResult> runEstimators(const Scenario& scenario, const Measurement& measurement,
                                            const EllipsoidFitResult& fit, unsigned threads,
-                                           Progress* progress = nullptr);
+                                           Progress* progress = nullptr, const EstimateOutput& output = {});
 
 /// fitEllipsoidBaseline() then runEstimators().
-Estimates estimateAndScore(const Scenario& scenario, const Measurement& measurement, unsigned threads);
+Estimates estimateAndScore(const Scenario& scenario, const Measurement& measurement, unsigned threads,
+                           const EstimateOutput& output = {});
 
-/// Stage 4, the writers: every file of a run folder except timing.json, into dir (which exists),
+/// Stage 4, the writers: every file of a run folder except timing.json and the est_*.csv that
+/// runEstimators() streamed, into dir (which exists),
 /// on up to `threads` threads. Returns the PNG file names (none unless plots). progress, if given,
 /// counts the files (its total set to their number).
 std::vector<std::string> writeRunFiles(const std::filesystem::path& dir, const Scenario& scenario,
