@@ -16,13 +16,17 @@ add_library(imubench::metrics ALIAS imubench_metrics)
 target_include_directories(imubench_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(imubench_metrics PUBLIC imubench_core)
 
-# imubench::report: PNG figures. The only user of OpenCV, kept out of its public headers.
+# imubench::report: PNG figures. The only user of OpenCV (drawing; the PNG files are written with
+# zlib), kept out of its public headers.
+find_package(ZLIB REQUIRED)
 add_library(imubench_report
   src/plot.cpp
+  src/png_file.cpp
+  src/png_encoder.cpp
   src/figures.cpp
   src/allan_figure.cpp
   src/heatmap.cpp)
 add_library(imubench::report ALIAS imubench_report)
 target_link_libraries(imubench_report
   PUBLIC imubench_metrics
-  PRIVATE imubench_ext_opencv_core imubench_ext_opencv_imgproc imubench_ext_opencv_imgcodecs)
+  PRIVATE imubench_ext_opencv_core imubench_ext_opencv_imgproc ZLIB::ZLIB)

@@ -8,6 +8,10 @@ imubench_add_test(stop_deviation_test
 imubench_add_test(plot_test
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/plot_test.cpp
   LIBS imubench::report imubench_ext_opencv_core imubench_ext_opencv_imgcodecs)
+imubench_add_test(png_encoder_test
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/png_encoder_test.cpp
+  LIBS imubench::report imubench_ext_opencv_core imubench_ext_opencv_imgproc imubench_ext_opencv_imgcodecs)
+target_include_directories(png_encoder_test PRIVATE ${PROJECT_SOURCE_DIR}/eval/src)
 imubench_add_test(score_metrics_test
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/score_metrics_test.cpp
   LIBS imubench::metrics)

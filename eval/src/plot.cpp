@@ -4,18 +4,14 @@
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <exception>
-#include <filesystem>
-#include <fstream>
 #include <functional>
 #include <limits>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace imubench::eval {
@@ -188,6 +184,22 @@ struct Mapping {
   }
 };
 
+/// Fills the pixels [x0, x1] x [y0, y1] of img (corners included, clipped to it) with colour: the
+/// pixels cv::rectangle(FILLED, LINE_8) covers, without its set-up of a polygon fill per call,
+/// which was 0.36 G instructions for the bars of the default run (callgrind).
+void fillBox(cv::Mat& img, int x0, int y0, int x1, int y1, const cv::Scalar& color) {
+  const cv::Vec3b bgr_u8(cv::saturate_cast<std::uint8_t>(color[0]), cv::saturate_cast<std::uint8_t>(color[1]),
+                         cv::saturate_cast<std::uint8_t>(color[2]));
+  x0 = std::max(x0, 0);
+  y0 = std::max(y0, 0);
+  x1 = std::min(x1, img.cols - 1);
+  y1 = std::min(y1, img.rows - 1);
+  for (int r = y0; r <= y1; ++r) {
+    cv::Vec3b* row = img.ptr<cv::Vec3b>(r);
+    std::fill(row + x0, row + std::max(x0, x1 + 1), bgr_u8);
+  }
+}
+
 /// [decision] A dense piece (many samples per pixel column) as one filled bar per pixel column,
 /// from its lowest to its highest sample and reaching back to the previous column's last one so
 /// that the bars join: the pixels its polyline would cover, without anti-aliasing (a thick line one
@@ -208,8 +220,8 @@ void drawColumnBars(cv::Mat& area_img, const Mapping& map, const PolylineRun& ru
       hi = std::fmax(hi, p.y);
       last_py = p.y;
     }
-    cv::rectangle(area_img, cv::Point(column - (width_px - 1) / 2, cvRound(lo) - (width_px - 1) / 2),
-                  cv::Point(column + width_px / 2, cvRound(hi) + width_px / 2), color, cv::FILLED, cv::LINE_8);
+    fillBox(area_img, column - (width_px - 1) / 2, cvRound(lo) - (width_px - 1) / 2, column + width_px / 2,
+            cvRound(hi) + width_px / 2, color);
   }
 }
 
@@ -463,50 +475,6 @@ void decimateForPlot(Series& series) {
   series.x = std::move(x);
   series.y = std::move(y);
 }
-
-namespace detail {
-
-/// [decision] PNG encoding: OpenCV's fast defaults (the "sub" row filter, zlib level 1) but zlib's
-/// default strategy instead of OpenCV's run-length one. Measured with callgrind on the default
-/// run's 18 plots: 9 % fewer instructions and 35 % smaller files than OpenCV's defaults; any explicit
-/// compression level makes libpng try every row filter, 2.6x to 3.5x the instructions, for files at
-/// best 30 % smaller again.
-const std::vector<int> kPngParams{cv::IMWRITE_PNG_STRATEGY, cv::IMWRITE_PNG_STRATEGY_DEFAULT};
-
-bool writePng(const std::function<cv::Mat()>& draw, const std::string& path, std::string* error) {
-  const std::filesystem::path target(path);
-  std::error_code ec;
-  if (target.has_parent_path() && !std::filesystem::is_directory(target.parent_path(), ec))
-    return fail(error, "plot '" + path + "': directory '" + target.parent_path().string() + "' does not exist");
-
-  std::vector<std::uint8_t> png;
-  try {
-    if (!cv::imencode(".png", draw(), png, kPngParams)) return fail(error, "plot '" + path + "': PNG encoding failed");
-  } catch (const std::exception& e) {
-    return fail(error, "plot '" + path + "': drawing failed: " + e.what());
-  }
-
-  const std::string partial = path + ".part";
-  {
-    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-    if (!out) return fail(error, "plot '" + path + "': cannot open '" + partial + "' for writing: " + std::strerror(errno));
-    out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
-    out.close();
-    if (!out) {
-      std::filesystem::remove(partial, ec);
-      return fail(error, "plot '" + path + "': writing '" + partial + "' failed");
-    }
-  }
-  std::filesystem::rename(partial, target, ec);
-  if (ec) {
-    const std::string why = ec.message();
-    std::filesystem::remove(partial, ec);
-    return fail(error, "plot '" + path + "': cannot move the finished file into place: " + why);
-  }
-  return true;
-}
-
-}  // namespace detail
 
 namespace {
 
