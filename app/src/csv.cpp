@@ -1,5 +1,6 @@
 #include "imubench/app/csv.hpp"
 
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
@@ -9,7 +10,9 @@
 namespace imubench::app {
 namespace {
 
-constexpr std::size_t kFlushBytes = 1 << 20;
+/// [decision] Rows are written into a buffer of this size, numbers straight into it (no string
+/// growth a number), and the buffer is written out whenever a cell might not fit.
+constexpr std::size_t kBufferBytes = 1 << 20;
 
 std::vector<std::string> splitLine(const std::string& line) {
   std::vector<std::string> cells;
@@ -24,7 +27,8 @@ std::vector<std::string> splitLine(const std::string& line) {
 
 CsvWriter::CsvWriter(const std::filesystem::path& path, const std::vector<std::string>& columns,
                      std::vector<int> significant_digits)
-    : path_(path), file_(path, std::ios::binary | std::ios::trunc), columns_(columns.size()),
+    : path_(path), file_(path, std::ios::binary | std::ios::trunc),
+      buffer_(std::make_unique_for_overwrite<char[]>(kBufferBytes)), columns_(columns.size()),
       digits_(std::move(significant_digits)) {
   digits_.resize(columns_, 0);
   if (!file_) throw std::runtime_error("cannot create " + path.string());
@@ -40,25 +44,31 @@ CsvWriter::~CsvWriter() {
   }
 }
 
-void CsvWriter::separator() {
-  if (cells_ > 0) buffer_ += ',';
+char* CsvWriter::cell(std::size_t room) {
+  if (used_ + 1 + room > kBufferBytes) flushBuffer();
+  char* at = buffer_.get() + used_;
+  if (cells_ > 0) *at++ = ',';
   ++cells_;
+  return at;
 }
 
 CsvWriter& CsvWriter::operator<<(double x) {
   const int digits = cells_ < columns_ ? digits_[cells_] : 0;
-  separator();
-  if (digits > 0) {
-    appendSignificant(buffer_, x, digits);
-  } else {
-    appendExact(buffer_, x);
-  }
+  char* at = cell(kNumberRoom);
+  char* end = digits > 0 ? writeSignificant(at, x, digits) : writeExact(at, x);
+  used_ = static_cast<std::size_t>(end - buffer_.get());
   return *this;
 }
 
 CsvWriter& CsvWriter::operator<<(std::string_view text) {
-  separator();
-  buffer_ += text;
+  used_ = static_cast<std::size_t>(cell(0) - buffer_.get());
+  while (!text.empty()) {  // in pieces if it does not fit
+    if (used_ == kBufferBytes) flushBuffer();
+    const std::size_t n = std::min(text.size(), kBufferBytes - used_);
+    std::copy_n(text.data(), n, buffer_.get() + used_);
+    used_ += n;
+    text.remove_prefix(n);
+  }
   return *this;
 }
 
@@ -67,14 +77,14 @@ void CsvWriter::endRow() {
     throw std::logic_error(path_.string() + ": row has " + std::to_string(cells_) + " cells, header " +
                            std::to_string(columns_));
   }
-  buffer_ += '\n';
+  if (used_ + 1 > kBufferBytes) flushBuffer();
+  buffer_[used_++] = '\n';
   cells_ = 0;
-  if (buffer_.size() >= kFlushBytes) flushBuffer();
 }
 
 void CsvWriter::flushBuffer() {
-  file_.write(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
-  buffer_.clear();
+  file_.write(buffer_.get(), static_cast<std::streamsize>(used_));
+  used_ = 0;
 }
 
 void CsvWriter::close() {

@@ -3,12 +3,17 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "imubench/app/csv.hpp"
 #include "imubench/app/errors.hpp"
@@ -42,9 +47,8 @@ TEST(Format, ShortestRoundTrip) {
 }
 
 std::string exact(double x) {
-  std::string s;
-  appendExact(s, x);
-  return s;
+  std::array<char, kNumberRoom> text;
+  return {text.data(), writeExact(text.data(), x)};
 }
 
 TEST(Format, ExactTextOfSampleTimesIsFixedAndReadsBack) {
@@ -68,9 +72,8 @@ TEST(Format, ExactTextOfSampleTimesIsFixedAndReadsBack) {
 }
 
 std::string significant(double x, int digits) {
-  std::string s;
-  appendSignificant(s, x, digits);
-  return s;
+  std::array<char, kNumberRoom> text;
+  return {text.data(), writeSignificant(text.data(), x, digits)};
 }
 
 TEST(Format, SignificantDigitsInPrintfsLayout) {
@@ -117,6 +120,73 @@ TEST(Format, SignificantDigitsReadBackWithinHalfAUnitOfTheLast) {
       EXPECT_LE(std::abs(back - printf_back), unit + 4e-16 * std::abs(x)) << text << " vs " << printf_text;
     }
   }
+}
+
+/// printf's %.*g of x: its digits are the exactly rounded ones.
+std::string printfSignificant(double x, int digits) {
+  std::array<char, 64> text;
+  std::snprintf(text.data(), text.size(), "%.*g", digits, x);
+  return text.data();
+}
+
+/// Whether writeSignificant() may differ from printf on x: x within the rounding of the scaling
+/// (4e-16 relative) of the midpoint between two neighbouring texts, where printf rounds exactly.
+bool nearATie(double x, int digits) {
+  const double rounded = std::stod(printfSignificant(x, digits));
+  const double finer = std::stod(printfSignificant(x, std::min(digits + 4, 17)));
+  const double unit = std::pow(10.0, std::floor(std::log10(std::abs(x))) - digits + 1);
+  return std::abs(std::abs(rounded - finer) - 0.5 * unit) <= 1e-15 * std::abs(x) + 1e-4 * unit;
+}
+
+TEST(Format, SignificantDigitsAreThoseOfPrintfOnRandomAndEdgeValues) {
+  std::vector<double> values = {0.1,
+                                -0.1,
+                                9.9999999999995,  // rounds up into a new decade at 12 digits
+                                -9.9999999999995,
+                                0.000099999999999995,  // ... and from exponent form into fixed form
+                                99999.9999999999,
+                                999999999999.5,
+                                1e-5,
+                                1e-4,
+                                0.001,
+                                0.5,
+                                1.5,
+                                123456.789,
+                                1e14 + 0.5,
+                                -3.14159265358979,
+                                1e-280,
+                                9.99e279,
+                                6.02214076e23};
+  std::uint64_t state = 987654321;
+  for (int i = 0; i < 100000; ++i) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    if (i % 2 == 0) {  // any finite, normal double in range: random bits
+      const double x = std::bit_cast<double>(state);
+      if (std::isfinite(x) && std::abs(x) >= 1e-280 && std::abs(x) < 1e280) values.push_back(x);
+    } else {  // the ranges of a run's columns: a mantissa times 10^(-12..12)
+      const double mantissa = static_cast<double>(state >> 11) / 9007199254740992.0;
+      values.push_back((i % 4 == 1 ? -1.0 : 1.0) * mantissa * std::pow(10.0, static_cast<int>(state % 25) - 12));
+    }
+  }
+  int ties = 0;  // up to 12 digits
+  for (const double x : values) {
+    if (x == std::trunc(x) && std::abs(x) < 1e15) continue;  // whole numbers: exactly, below
+    for (int digits = 1; digits <= 15; ++digits) {
+      const std::string text = significant(x, digits), expected = printfSignificant(x, digits);
+      if (text == expected) continue;
+      ASSERT_TRUE(nearATie(x, digits)) << x << " at " << digits << " digits: " << text << ", printf " << expected;
+      if (digits <= 12) ++ties;
+    }
+  }
+  // 13-15 digits: the scaling's rounding (1e-16 relative) reaches the last digit; up to 12, a rare tie
+  EXPECT_LT(ties, 20) << "differences from printf up to 12 digits";
+  // whole numbers below 1e15 exactly, edge values as the shortest round-trip text
+  EXPECT_EQ(significant(999999999999999.0, 12), "999999999999999");
+  EXPECT_EQ(significant(-42.0, 3), "-42");
+  for (const double x : {0.0, -0.0, 5e-324, 2.2250738585072014e-308, 1e-300, 1.7976931348623157e308, 1e300,
+                         std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                         std::numeric_limits<double>::quiet_NaN(), -std::numeric_limits<double>::quiet_NaN()})
+    for (const int digits : {1, 12, 15}) EXPECT_EQ(significant(x, digits), formatDouble(x)) << x;
 }
 
 TEST(Csv, ColumnsWithAPrecisionWriteThatManyDigits) {

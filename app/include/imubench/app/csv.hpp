@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -29,12 +30,14 @@ class CsvWriter {
   void close();
 
  private:
-  void separator();
+  /// Where the next cell's text goes, after its separator, with `room` bytes free there.
+  char* cell(std::size_t room);
   void flushBuffer();
 
   std::filesystem::path path_;
   std::ofstream file_;
-  std::string buffer_;
+  std::unique_ptr<char[]> buffer_;
+  std::size_t used_ = 0;  ///< bytes of buffer_ not yet written out
   std::size_t columns_;
   std::vector<int> digits_;  ///< per column, 0: shortest round-trip
   std::size_t cells_ = 0;
