@@ -64,5 +64,29 @@ TEST(StreamedEstimates, EqualAWholeRunKeepOnlyWhatIsScoredAndWriteEveryChannel) 
   EXPECT_FALSE(has(drawn[0].diagnostic_names, "gate_rms_uT"));
 }
 
+// A figure that read a channel keptInMemory() leaves out would silently draw nothing for it: the
+// PNGs of the kept channels must be the bytes of those drawn with every channel.
+TEST(StreamedEstimates, DrawTheFiguresOfEveryChannel) {
+  const fs::path dir = scratchDir();
+  const Scenario scenario = parseScenario(kShortScenario, "short.yaml");
+  const Measurement m = measureSensor(scenario, truthOnHandling(simulateHandling(scenario), scenario));
+  Estimates kept;
+  kept.ellipsoid = fitEllipsoidBaseline(m.truth, m.imu, m.sensor_truth, scenario.evaluation, scenario.calibration_window);
+  fs::create_directories(dir / "kept");
+  kept.estimators = runEstimators(scenario, m, kept.ellipsoid.fit, 1, nullptr, {dir / "kept", true});
+  Estimates every = kept;
+  for (auto& r : every.estimators) {
+    r = runEstimator(r.spec, m.imu, 1.0 / scenario.simulation.sample_rate_hz);
+    scoreEstimator(r, m.truth, m.imu, m.sensor_truth, scenario.evaluation, scenario.calibration_window);
+    scoreDisturbances(r, m.truth, scenario.disturbances, scenario.evaluation);
+  }
+  ASSERT_GT(every.estimators[0].diagnostic_names.size(), kept.estimators[0].diagnostic_names.size());
+  fs::create_directories(dir / "every");
+  const auto plots = writeRunFiles(dir / "kept", scenario, m, kept, true, 1);
+  EXPECT_EQ(writeRunFiles(dir / "every", scenario, m, every, true, 1), plots);
+  ASSERT_FALSE(plots.empty());
+  for (const auto& png : plots) EXPECT_TRUE(readFile(dir / "kept" / png) == readFile(dir / "every" / png)) << png;
+}
+
 }  // namespace
 }  // namespace imubench::app::test
