@@ -18,30 +18,35 @@ Eigen::Vector3d gaussian3(Rng& rng) {
 bool isAllZero(const Eigen::Vector3d& v) { return (v.array() == 0.0).all(); }
 bool isAllZero(const Eigen::Matrix3d& m) { return (m.array() == 0.0).all(); }
 
-std::vector<Eigen::Vector3d> biasRandomWalk(const Eigen::Vector3d& b_0,
-                                            const Eigen::Vector3d& random_walk, double dt_s,
-                                            std::size_t n, Rng& rng) {
-  const Eigen::Vector3d step_sigma = random_walk * std::sqrt(dt_s);
-  std::vector<Eigen::Vector3d> b(n);
-  b[0] = b_0;
-  for (std::size_t k = 1; k < n; ++k) b[k] = b[k - 1] + step_sigma.cwiseProduct(gaussian3(rng));
-  return b;
+RandomWalk::RandomWalk(const Eigen::Vector3d& b_0, const Eigen::Vector3d& random_walk, double dt_s)
+    : b_(b_0), step_sigma_(random_walk * std::sqrt(dt_s)) {}
+
+const Eigen::Vector3d& RandomWalk::next(Rng& rng) {
+  if (started_) b_ = b_ + step_sigma_.cwiseProduct(gaussian3(rng));
+  started_ = true;
+  return b_;
+}
+
+GaussMarkov::GaussMarkov(const Eigen::Vector3d& sigma, const Eigen::Vector3d& tau_s, double dt_s) : sigma_(sigma) {
+  for (int i = 0; i < 3; ++i) {
+    phi_(i) = std::exp(-dt_s / tau_s(i));
+    // 1 - e^(-2 dt / tau) via expm1: exact to rounding even when dt / tau is ~1e-12
+    drive_(i) = sigma(i) * std::sqrt(-std::expm1(-2.0 * dt_s / tau_s(i)));
+  }
+}
+
+const Eigen::Vector3d& GaussMarkov::next(Rng& rng) {
+  b_ = started_ ? Eigen::Vector3d(phi_.cwiseProduct(b_) + drive_.cwiseProduct(gaussian3(rng)))
+                : Eigen::Vector3d(sigma_.cwiseProduct(gaussian3(rng)));
+  started_ = true;
+  return b_;
 }
 
 std::vector<Eigen::Vector3d> gaussMarkov(const Eigen::Vector3d& sigma, const Eigen::Vector3d& tau_s,
                                          double dt_s, std::size_t n, Rng& rng) {
-  Eigen::Vector3d phi, drive;
-  for (int i = 0; i < 3; ++i) {
-    phi(i) = std::exp(-dt_s / tau_s(i));
-    // 1 - e^(-2 dt / tau) via expm1: exact to rounding even when dt / tau is ~1e-12
-    drive(i) = sigma(i) * std::sqrt(-std::expm1(-2.0 * dt_s / tau_s(i)));
-  }
+  GaussMarkov process(sigma, tau_s, dt_s);
   std::vector<Eigen::Vector3d> b(n);
-  if (n == 0) return b;
-  b[0] = sigma.cwiseProduct(gaussian3(rng));
-  for (std::size_t k = 1; k < n; ++k) {
-    b[k] = phi.cwiseProduct(b[k - 1]) + drive.cwiseProduct(gaussian3(rng));
-  }
+  for (Eigen::Vector3d& b_k : b) b_k = process.next(rng);
   return b;
 }
 

@@ -32,48 +32,33 @@ std::vector<std::string> timingProblems(const TimingParams& p, double nominal_dt
   return problems;
 }
 
-std::vector<bool> magLatchSamples(const TruthStream& truth, double mag_rate_hz) {
-  std::vector<bool> latch(truth.size(), true);
-  if (mag_rate_hz == 0.0 || truth.empty()) return latch;
+bool MagLatch::next(double t_s) {
+  if (mag_rate_hz_ == 0.0) return true;
   // the latest reading j with t_0 + j / f_m <= t_k: reading j goes to the first sample at or
   // after its instant
-  auto reading = [&](std::size_t k) {
-    return std::floor((truth[k].t_s - truth[0].t_s) * mag_rate_hz + kLatchTolerance);
-  };
-  for (std::size_t k = 1; k < truth.size(); ++k) latch[k] = reading(k) != reading(k - 1);
+  const double reading = std::floor((t_s - t_first_s_) * mag_rate_hz_ + kLatchTolerance);
+  const bool latch = !started_ || reading != reading_;
+  reading_ = reading;
+  started_ = true;
   return latch;
 }
 
-Eigen::Vector3d interpolateTruth(const TruthStream& truth, Eigen::Vector3d TruthSample::*member,
-                                 double t_s) {
-  if (!(t_s > truth.front().t_s)) return truth.front().*member;
-  if (!(t_s < truth.back().t_s)) return truth.back().*member;
-  // first sample strictly after t_s; the one before it is at or before t_s
-  const auto after = std::upper_bound(truth.begin(), truth.end(), t_s,
-                                      [](double t, const TruthSample& s) { return t < s.t_s; });
-  const TruthSample& b = *after;
-  const TruthSample& a = *(after - 1);
-  const double w = (t_s - a.t_s) / (b.t_s - a.t_s);
-  return (1.0 - w) * (a.*member) + w * (b.*member);
+std::vector<bool> magLatchSamples(const TruthStream& truth, double mag_rate_hz) {
+  std::vector<bool> latch(truth.size(), true);
+  if (truth.empty()) return latch;
+  MagLatch latches(truth.front().t_s, mag_rate_hz);
+  for (std::size_t k = 0; k < truth.size(); ++k) latch[k] = latches.next(truth[k].t_s);
+  return latch;
 }
 
-std::vector<double> timestampErrors(double sigma_s, double bound_s, std::size_t n, Rng& rng) {
-  std::vector<double> e(n);
-  for (double& x : e) {
-    do {
-      x = sigma_s * rng.gaussian();
-    } while (std::abs(x) > bound_s);
-  }
+double timestampError(double sigma_s, double bound_s, Rng& rng) {
+  double e = 0.0;
+  do {
+    e = sigma_s * rng.gaussian();
+  } while (std::abs(e) > bound_s);
   return e;
 }
 
-std::vector<std::size_t> keptSamples(double drop_probability, std::size_t n, Rng& rng) {
-  std::vector<std::size_t> kept;
-  kept.reserve(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    if (!(rng.uniform01() < drop_probability)) kept.push_back(k);
-  }
-  return kept;
-}
+bool keepSample(double drop_probability, Rng& rng) { return !(rng.uniform01() < drop_probability); }
 
 }  // namespace imubench::sim

@@ -16,12 +16,10 @@ std::vector<double> temperatureSeries(const TemperatureParams& p, const TruthStr
   return T;
 }
 
-void addTemperatureBias(std::vector<Eigen::Vector3d>& bias, const Eigen::Vector3d& coeff_per_degC,
-                        const std::vector<double>& temperature_degC, double reference_degC) {
+void addTemperatureBias(Eigen::Vector3d& bias, const Eigen::Vector3d& coeff_per_degC, double temperature_degC,
+                        double reference_degC) {
   if (isAllZero(coeff_per_degC)) return;
-  for (std::size_t k = 0; k < bias.size(); ++k) {
-    bias[k] += coeff_per_degC * (temperature_degC[k] - reference_degC);
-  }
+  bias += coeff_per_degC * (temperature_degC - reference_degC);
 }
 
 Eigen::Matrix3d scaleMisalignmentAt(const Eigen::Matrix3d& M, const Eigen::Vector3d& coeff_per_degC,

@@ -31,14 +31,33 @@ Eigen::Vector3d gaussian3(Rng& rng);
 bool isAllZero(const Eigen::Vector3d& v);
 bool isAllZero(const Eigen::Matrix3d& m);
 
-/// Bias at each of n samples: b_0 given, b_k = b_k-1 + random_walk .* sqrt(dt) .* N(0, I).
-/// random_walk per axis (unit of b / sqrt(s)); 3 draws per step.
-std::vector<Eigen::Vector3d> biasRandomWalk(const Eigen::Vector3d& b_0,
-                                            const Eigen::Vector3d& random_walk, double dt_s,
-                                            std::size_t n, Rng& rng);
+/// Bias random walk, one sample at a time: b_0 given, b_k = b_k-1 + random_walk .* sqrt(dt) .*
+/// N(0, I); random_walk per axis (unit of b / sqrt(s)); 3 draws per step after the first.
+class RandomWalk {
+ public:
+  RandomWalk(const Eigen::Vector3d& b_0, const Eigen::Vector3d& random_walk, double dt_s);
+  /// b_k of the next sample (b_0 first, without a draw).
+  const Eigen::Vector3d& next(Rng& rng);
 
-/// Stationary first-order Gauss-Markov process at n samples, per axis stationary std sigma and
-/// correlation time tau_s (> 0, infinity allowed); 3 draws for b_0, then 3 per step.
+ private:
+  Eigen::Vector3d b_, step_sigma_;
+  bool started_ = false;
+};
+
+/// Stationary first-order Gauss-Markov process, one sample at a time: per axis stationary std
+/// sigma and correlation time tau_s (> 0, infinity allowed); 3 draws for b_0, then 3 per step.
+class GaussMarkov {
+ public:
+  GaussMarkov(const Eigen::Vector3d& sigma, const Eigen::Vector3d& tau_s, double dt_s);
+  /// b_k of the next sample.
+  const Eigen::Vector3d& next(Rng& rng);
+
+ private:
+  Eigen::Vector3d sigma_, phi_, drive_, b_;
+  bool started_ = false;
+};
+
+/// The GaussMarkov process at n samples.
 std::vector<Eigen::Vector3d> gaussMarkov(const Eigen::Vector3d& sigma, const Eigen::Vector3d& tau_s,
                                          double dt_s, std::size_t n, Rng& rng);
 

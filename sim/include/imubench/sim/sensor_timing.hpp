@@ -24,6 +24,7 @@
 // other and the dropped samples do not shift the stamps of the kept ones.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -74,21 +75,46 @@ struct TimingParams {
 std::vector<std::string> timingProblems(const TimingParams& p, double nominal_dt_s, double min_dt_s,
                                         const std::string& path);
 
-/// Per truth sample: true where a new magnetometer reading is latched (always at sample 0;
-/// every sample if mag_rate_hz is 0).
+/// Which samples latch a new magnetometer reading, told one sample at a time: always the first;
+/// every sample if mag_rate_hz is 0.
+class MagLatch {
+ public:
+  /// t_first_s: the time of the stream's first sample (the mag's readings count from it).
+  MagLatch(double t_first_s, double mag_rate_hz) : t_first_s_(t_first_s), mag_rate_hz_(mag_rate_hz) {}
+  /// True if the next sample, at t_s, latches a new reading.
+  bool next(double t_s);
+
+ private:
+  double t_first_s_, mag_rate_hz_;
+  double reading_ = 0.0;  ///< index of the latest reading, at the previous sample
+  bool started_ = false;
+};
+
+/// Per truth sample: true where a new magnetometer reading is latched (MagLatch over the stream).
 std::vector<bool> magLatchSamples(const TruthStream& truth, double mag_rate_hz);
 
 /// A member of the truth at time t_s, linearly interpolated between the samples around it and
-/// held at the first/last sample outside the stream.
-Eigen::Vector3d interpolateTruth(const TruthStream& truth, Eigen::Vector3d TruthSample::*member,
-                                 double t_s);
+/// held at the first/last sample of `samples` outside them. Samples: a random-access container of
+/// TruthSample in time order (a whole stream, or the recent part of one that holds the sample
+/// strictly before t_s).
+template <class Samples>
+Eigen::Vector3d interpolateSamples(const Samples& samples, Eigen::Vector3d TruthSample::*member, double t_s) {
+  if (!(t_s > samples.front().t_s)) return samples.front().*member;
+  if (!(t_s < samples.back().t_s)) return samples.back().*member;
+  // first sample strictly after t_s; the one before it is at or before t_s
+  const auto after = std::upper_bound(samples.begin(), samples.end(), t_s,
+                                      [](double t, const TruthSample& s) { return t < s.t_s; });
+  const TruthSample& b = *after;
+  const TruthSample& a = *(after - 1);
+  const double w = (t_s - a.t_s) / (b.t_s - a.t_s);
+  return (1.0 - w) * (a.*member) + w * (b.*member);
+}
 
-/// Stamp errors e_k ~ N(0, sigma^2) truncated to |e_k| <= bound_s, one per sample (redraws
-/// beyond the bound).
-std::vector<double> timestampErrors(double sigma_s, double bound_s, std::size_t n, Rng& rng);
+/// One stamp error e ~ N(0, sigma^2) truncated to |e| <= bound_s (redraws beyond the bound).
+double timestampError(double sigma_s, double bound_s, Rng& rng);
 
-/// Indices of the samples kept when each of n is dropped with probability p (one draw each).
-std::vector<std::size_t> keptSamples(double drop_probability, std::size_t n, Rng& rng);
+/// Whether a sample is kept when each is dropped with probability p (one draw).
+bool keepSample(double drop_probability, Rng& rng);
 
 /// The elements at the given indices, in their order.
 template <class T>

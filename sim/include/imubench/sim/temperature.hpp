@@ -49,9 +49,9 @@ double temperatureAt(const TemperatureParams& p, double t_since_start_s);
 /// T_k (degC) at every sample of the truth stream.
 std::vector<double> temperatureSeries(const TemperatureParams& p, const TruthStream& truth);
 
-/// Adds coeff (T_k - T_ref) to bias[k] (unit of bias per degC, per axis); coeff = 0: untouched.
-void addTemperatureBias(std::vector<Eigen::Vector3d>& bias, const Eigen::Vector3d& coeff_per_degC,
-                        const std::vector<double>& temperature_degC, double reference_degC);
+/// Adds coeff (T - T_ref) to bias (unit of bias per degC, per axis); coeff = 0: untouched.
+void addTemperatureBias(Eigen::Vector3d& bias, const Eigen::Vector3d& coeff_per_degC, double temperature_degC,
+                        double reference_degC);
 
 /// M + diag(coeff (T - T_ref)), the scale-misalignment at temperature T (coeff in 1/degC per
 /// axis); coeff = 0 returns M.
