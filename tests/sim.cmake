@@ -11,6 +11,10 @@ imubench_add_test(recorded_motion_test
 imubench_add_test(truth_consistency_test
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/truth_consistency_test.cpp
   LIBS imubench::truth)
+# the truth stream in chunks: the bits of the whole one (shapeOf() lives in imubench::sensor)
+imubench_add_test(simulation_chunks_test
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/simulation_chunks_test.cpp
+  LIBS imubench::truth imubench::sensor)
 
 if(IMUBENCH_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

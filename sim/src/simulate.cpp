@@ -1,12 +1,17 @@
 #include "imubench/sim/simulate.hpp"
+#include "imubench/sim/simulation.hpp"
 
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
+#include <utility>
 
 #ifndef IMUBENCH_MODELS_DIR
 #error "IMUBENCH_MODELS_DIR must name the models/ folder (set by sim/truth.cmake)"
@@ -186,129 +191,191 @@ std::string modelProblem(const SimParams& params) {
   return "";
 }
 
-TruthStream simulate(const MotionScript& script, const Environment& env, const SimParams& params,
-                     std::uint64_t seed, SimStats* stats, const SampleProgress& progress) {
+/// The state of a run between chunks: MuJoCo's model and data, the reference and the controller.
+struct Simulation::Impl {
+  Impl(const MotionScript& script, const Environment& env, const SimParams& params, std::uint64_t seed,
+       SampleProgress sample_progress);
+
+  /// Time (s) of truth sample j: one at t = 0, then one every 1 / sample_rate_hz.
+  double sampleTime(std::int64_t j) const { return static_cast<double>(j) / sample_rate_hz; }
+  /// Runs physics step k; fills sample if k is a sampling step and returns true then.
+  bool step(std::int64_t k, TruthSample& sample);
+
+  std::unique_ptr<mjModel, ModelDeleter> model;
+  std::unique_ptr<mjData, DataDeleter> data;
+  ModuleLayout layout;
+  std::optional<Trajectory> trajectory;  ///< set once the model gives the desk position
+  // controller constants: mass, inertia in B, PD gains as a second-order system per axis
+  double mass = 0.0;
+  Eigen::Matrix3d inertia_B;
+  double kp = 0.0, kd = 0.0;
+  Eigen::Vector3d g_W;
+  double dt = 0.0, sample_rate_hz = 0.0;
+  std::int64_t steps_per_sample = 0, n_samples = 0, n_steps = 0;
+  std::int64_t next_step = 0;
+  std::size_t samples_done = 0;
+  SampleProgress progress;
+  SimStats stats;
+};
+
+Simulation::Impl::Impl(const MotionScript& script, const Environment& env, const SimParams& params,
+                       std::uint64_t seed, SampleProgress sample_progress)
+    : progress(std::move(sample_progress)) {
   std::vector<std::string> errors;
   params.validate("sim", errors);
   if (!errors.empty()) throw std::invalid_argument(errors.front());
   // load the model and override the environment and time step
   const std::string file = params.model_file.empty() ? defaultModelFile() : params.model_file;
-  const std::unique_ptr<mjModel, ModelDeleter> model = loadModel(file);
+  model = loadModel(file);
   mjModel* m = model.get();
-  const ModuleLayout layout = findModule(m, file);
+  layout = findModule(m, file);
   m->opt.timestep = params.physics_dt_s;
   Eigen::Map<Eigen::Vector3d>(m->opt.gravity) = env.g_W();
   Eigen::Map<Eigen::Vector3d>(m->opt.magnetic) = env.m_W();
   m->opt.disableflags |= stagesThatComputeNothing(m);
-  std::unique_ptr<mjData, DataDeleter> data(mj_makeData(m));
+  data.reset(mj_makeData(m));
   mjData* d = data.get();
 
   const Eigen::Vector3d p_desk_W(m->qpos0[layout.qpos], m->qpos0[layout.qpos + 1], m->qpos0[layout.qpos + 2]);
-  const Trajectory trajectory(script, seed, p_desk_W);
+  trajectory.emplace(script, seed, p_desk_W);
 
   // start exactly on the reference, with its velocity (the scripted phases start at rest; a
   // recorded motion's smoothed start is at rest only nearly)
-  const ReferenceState start = trajectory.at(0.0);
+  const ReferenceState start = trajectory->at(0.0);
   Eigen::Map<Eigen::Vector3d>(d->qpos + layout.qpos) = start.p_W;
   Eigen::Map<Eigen::Vector4d>(d->qpos + layout.qpos + 3) =
       Eigen::Vector4d(start.q_WB.w(), start.q_WB.x(), start.q_WB.y(), start.q_WB.z());
   Eigen::Map<Eigen::Vector3d>(d->qvel + layout.qvel) = start.v_W;
   Eigen::Map<Eigen::Vector3d>(d->qvel + layout.qvel + 3) = start.omega_B;
 
-  // controller constants: inertia in B, PD gains as a second-order system per axis
-  const double mass = m->body_mass[layout.body];
+  mass = m->body_mass[layout.body];
   const Eigen::Quaterniond q_BI(m->body_iquat[4 * layout.body], m->body_iquat[4 * layout.body + 1],
                                 m->body_iquat[4 * layout.body + 2], m->body_iquat[4 * layout.body + 3]);
   const Eigen::Matrix3d R_BI = q_BI.toRotationMatrix();
-  const Eigen::Matrix3d inertia_B =
+  inertia_B =
       R_BI * Eigen::Map<const Eigen::Vector3d>(m->body_inertia + 3 * layout.body).asDiagonal() * R_BI.transpose();
   const double omega_n = 2.0 * kPi * params.tracking_bandwidth_hz;
-  const double kp = omega_n * omega_n;
-  const double kd = 2.0 * params.tracking_damping_ratio * omega_n;
-  const Eigen::Vector3d g_W = env.g_W();
+  kp = omega_n * omega_n;
+  kd = 2.0 * params.tracking_damping_ratio * omega_n;
+  g_W = env.g_W();
 
-  const double dt = params.physics_dt_s;
-  const std::int64_t steps_per_sample = params.stepsPerSample();
+  dt = params.physics_dt_s;
+  sample_rate_hz = params.sample_rate_hz;
+  steps_per_sample = params.stepsPerSample();
   // counted in doubles and bounded before the integer casts (a duration of 1e16 s overflowed)
-  const double steps_needed = params.physicsStepCount(trajectory.duration());
+  const double steps_needed = params.physicsStepCount(trajectory->duration());
   if (!(steps_needed <= kMaxPhysicsSteps)) {
-    throw std::invalid_argument("sim: " + formatExact(trajectory.duration()) + " s of motion needs " +
+    throw std::invalid_argument("sim: " + formatExact(trajectory->duration()) + " s of motion needs " +
                                 formatNumber("%.6g", steps_needed) + " physics steps, more than can be counted");
   }
-  const auto n_samples = static_cast<std::int64_t>(params.sampleCount(trajectory.duration()));
-  const auto n_steps = static_cast<std::int64_t>(steps_needed);
+  n_samples = static_cast<std::int64_t>(params.sampleCount(trajectory->duration()));
+  n_steps = static_cast<std::int64_t>(steps_needed);
+}
 
-  TruthStream truth;
-  truth.reserve(static_cast<std::size_t>(n_samples));
-  SimStats local;
-  const auto wall_start = std::chrono::steady_clock::now();
+bool Simulation::Impl::step(std::int64_t k, TruthSample& sample) {
+  mjModel* m = model.get();
+  mjData* d = data.get();
+  const double t = static_cast<double>(k) * dt;  // not d->time, which a reset would rewind
+  const ReferenceState ref = trajectory->at(t);
+  // sensors are read only at sampling steps, and nothing in the dynamics reads them: the other
+  // steps skip them (the accelerometer's post-constraint pass was 20 % of a step)
+  const bool sampling = k % steps_per_sample == 0;
+  if (sampling) {
+    m->opt.disableflags &= ~mjDSBL_SENSOR;
+  } else {
+    m->opt.disableflags |= mjDSBL_SENSOR;
+  }
+  mj_step1(m, d);
+
+  // state at t (mj_step1 leaves qpos/qvel untouched)
+  const Eigen::Vector3d p_W(d->qpos + layout.qpos);
+  const Eigen::Quaterniond q_WB(d->qpos[layout.qpos + 3], d->qpos[layout.qpos + 4], d->qpos[layout.qpos + 5],
+                                d->qpos[layout.qpos + 6]);
+  const Eigen::Vector3d v_W(d->qvel + layout.qvel);
+  const Eigen::Vector3d omega_B(d->qvel + layout.qvel + 3);
+
+  // translation: feedforward m (a_ref - g) plus PD
+  const Eigen::Vector3d force_W = mass * (ref.a_W + kp * (ref.p_W - p_W) + kd * (ref.v_W - v_W) - g_W);
+  // rotation: reference rates carried into the current body frame, PD on the attitude error
+  const Eigen::Quaterniond q_err = q_WB.conjugate() * ref.q_WB;  // reference B in current B
+  const Eigen::Matrix3d R_err = q_err.toRotationMatrix();
+  const Eigen::Vector3d alpha_cmd_B =
+      R_err * ref.alpha_B + kp * rotationVector(q_err) + kd * (R_err * ref.omega_B - omega_B);
+  const Eigen::Vector3d torque_B = inertia_B * alpha_cmd_B + omega_B.cross(inertia_B * omega_B);
   // the wrench goes straight into the free joint's generalized forces: its translational dofs
   // take the force in W, its rotational dofs (omega_B) the torque in B, as the centre of mass is the
   // joint's origin; xfrc_applied would map the same wrench through a point Jacobian every step (5 %
   // of a step)
-  Eigen::Map<Eigen::Vector3d> force_out(d->qfrc_applied + layout.qvel);
-  Eigen::Map<Eigen::Vector3d> torque_out(d->qfrc_applied + layout.qvel + 3);
-  for (std::int64_t k = 0; k < n_steps; ++k) {
-    const double t = static_cast<double>(k) * dt;  // not d->time, which a reset would rewind
-    const ReferenceState ref = trajectory.at(t);
-    // sensors are read only at sampling steps, and nothing in the dynamics reads them: the other
-    // steps skip them (the accelerometer's post-constraint pass was 20 % of a step)
-    const bool sampling = k % steps_per_sample == 0;
-    if (sampling) {
-      m->opt.disableflags &= ~mjDSBL_SENSOR;
-    } else {
-      m->opt.disableflags |= mjDSBL_SENSOR;
-    }
-    mj_step1(m, d);
+  Eigen::Map<Eigen::Vector3d>(d->qfrc_applied + layout.qvel) = force_W;
+  Eigen::Map<Eigen::Vector3d>(d->qfrc_applied + layout.qvel + 3) = torque_B;
 
-    // state at t (mj_step1 leaves qpos/qvel untouched)
-    const Eigen::Vector3d p_W(d->qpos + layout.qpos);
-    const Eigen::Quaterniond q_WB(d->qpos[layout.qpos + 3], d->qpos[layout.qpos + 4],
-                                  d->qpos[layout.qpos + 5], d->qpos[layout.qpos + 6]);
-    const Eigen::Vector3d v_W(d->qvel + layout.qvel);
-    const Eigen::Vector3d omega_B(d->qvel + layout.qvel + 3);
+  stats.max_tracking_error_m = std::max(stats.max_tracking_error_m, (ref.p_W - p_W).norm());
+  stats.max_tracking_error_rad = std::max(stats.max_tracking_error_rad, q_WB.angularDistance(ref.q_WB));
 
-    // translation: feedforward m (a_ref - g) plus PD
-    const Eigen::Vector3d force_W =
-        mass * (ref.a_W + kp * (ref.p_W - p_W) + kd * (ref.v_W - v_W) - g_W);
-    // rotation: reference rates carried into the current body frame, PD on the attitude error
-    const Eigen::Quaterniond q_err = q_WB.conjugate() * ref.q_WB;  // reference B in current B
-    const Eigen::Matrix3d R_err = q_err.toRotationMatrix();
-    const Eigen::Vector3d alpha_cmd_B =
-        R_err * ref.alpha_B + kp * rotationVector(q_err) + kd * (R_err * ref.omega_B - omega_B);
-    const Eigen::Vector3d torque_B = inertia_B * alpha_cmd_B + omega_B.cross(inertia_B * omega_B);
-    force_out = force_W;
-    torque_out = torque_B;
-
-    local.max_tracking_error_m = std::max(local.max_tracking_error_m, (ref.p_W - p_W).norm());
-    local.max_tracking_error_rad = std::max(local.max_tracking_error_rad, q_WB.angularDistance(ref.q_WB));
-
-    mj_step2(m, d);
-    for (int w = 0; w < mjNWARNING; ++w) {
-      if (d->warning[w].number > 0) {
-        throw std::runtime_error("MuJoCo became unstable at t = " + std::to_string(t) + " s (" +
-                                 warningName(w) + "); try a smaller physics_dt_s or tracking_bandwidth_hz");
-      }
-    }
-
-    // all sensors now hold the state at t (see simulate.hpp)
-    if (sampling) {
-      const mjtNum* s = d->sensordata;
-      TruthSample sample;
-      sample.t_s = static_cast<double>(k / steps_per_sample) / params.sample_rate_hz;
-      sample.q_WB = Eigen::Quaterniond(s[layout.quat], s[layout.quat + 1], s[layout.quat + 2], s[layout.quat + 3]);
-      sample.omega_B = Eigen::Vector3d(s + layout.gyro);
-      sample.f_B = Eigen::Vector3d(s + layout.acc);
-      sample.h_B = Eigen::Vector3d(s + layout.mag);
-      sample.p_W = Eigen::Vector3d(s + layout.pos);
-      sample.phase = trajectory.phaseAt(sample.t_s);
-      truth.push_back(sample);
-      if (progress) progress(truth.size(), static_cast<std::size_t>(n_samples));
+  mj_step2(m, d);
+  for (int w = 0; w < mjNWARNING; ++w) {
+    if (d->warning[w].number > 0) {
+      throw std::runtime_error("MuJoCo became unstable at t = " + std::to_string(t) + " s (" + warningName(w) +
+                               "); try a smaller physics_dt_s or tracking_bandwidth_hz");
     }
   }
-  local.physics_steps = n_steps;
-  local.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  if (stats != nullptr) *stats = local;
+  if (!sampling) return false;
+  // all sensors now hold the state at t (see simulate.hpp)
+  const mjtNum* s = d->sensordata;
+  sample.t_s = sampleTime(k / steps_per_sample);
+  sample.q_WB = Eigen::Quaterniond(s[layout.quat], s[layout.quat + 1], s[layout.quat + 2], s[layout.quat + 3]);
+  sample.omega_B = Eigen::Vector3d(s + layout.gyro);
+  sample.f_B = Eigen::Vector3d(s + layout.acc);
+  sample.h_B = Eigen::Vector3d(s + layout.mag);
+  sample.p_W = Eigen::Vector3d(s + layout.pos);
+  sample.phase = trajectory->phaseAt(sample.t_s);
+  return true;
+}
+
+Simulation::Simulation(const MotionScript& script, const Environment& env, const SimParams& params,
+                       std::uint64_t seed, SampleProgress progress)
+    : impl_(std::make_unique<Impl>(script, env, params, seed, std::move(progress))) {}
+
+Simulation::~Simulation() = default;
+
+StreamShape Simulation::shape() const {
+  // the times the stepping loop gives its samples, without stepping (a pass over them)
+  StreamShape shape{static_cast<std::size_t>(impl_->n_samples), impl_->sampleTime(0),
+                    impl_->sampleTime(impl_->n_samples - 1), std::numeric_limits<double>::infinity()};
+  for (std::int64_t j = 1; j < impl_->n_samples; ++j) {
+    shape.min_spacing_s = std::min(shape.min_spacing_s, impl_->sampleTime(j) - impl_->sampleTime(j - 1));
+  }
+  return shape;
+}
+
+std::size_t Simulation::next(std::size_t max_samples, TruthStream& out) {
+  Impl& s = *impl_;
+  out.clear();
+  out.reserve(std::min(max_samples, static_cast<std::size_t>(s.n_samples) - s.samples_done));
+  const auto wall_start = std::chrono::steady_clock::now();
+  TruthSample sample;
+  while (out.size() < max_samples && s.next_step < s.n_steps) {
+    const bool sampled = s.step(s.next_step++, sample);
+    if (!sampled) continue;
+    out.push_back(sample);
+    ++s.samples_done;
+    if (s.progress) s.progress(s.samples_done, static_cast<std::size_t>(s.n_samples));
+  }
+  s.stats.physics_steps = s.next_step;
+  s.stats.wall_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return out.size();
+}
+
+bool Simulation::done() const { return impl_->next_step == impl_->n_steps; }
+
+const SimStats& Simulation::stats() const { return impl_->stats; }
+
+TruthStream simulate(const MotionScript& script, const Environment& env, const SimParams& params,
+                     std::uint64_t seed, SimStats* stats, const SampleProgress& progress) {
+  Simulation simulation(script, env, params, seed, progress);
+  TruthStream truth;
+  simulation.next(std::numeric_limits<std::size_t>::max(), truth);
+  if (stats != nullptr) *stats = simulation.stats();
   return truth;
 }
 
