@@ -7,6 +7,9 @@ imubench_add_test(sensor_error_terms_test
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/sensor_error_terms_test.cpp LIBS imubench::sensor)
 imubench_add_test(sensor_timing_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/sensor_timing_test.cpp
   LIBS imubench::sensor)
+# the sensor model in chunks: the bits of measure() on the whole stream
+imubench_add_test(sensor_stream_test SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/sensor_stream_test.cpp
+  LIBS imubench::sensor)
 imubench_add_test(sensor_temperature_test
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/sensor_temperature_test.cpp LIBS imubench::sensor)
 # the new sensor keys through the scenario reader, the CLI and a run
