@@ -42,14 +42,6 @@ const Eigen::Vector3d& GaussMarkov::next(Rng& rng) {
   return b_;
 }
 
-std::vector<Eigen::Vector3d> gaussMarkov(const Eigen::Vector3d& sigma, const Eigen::Vector3d& tau_s,
-                                         double dt_s, std::size_t n, Rng& rng) {
-  GaussMarkov process(sigma, tau_s, dt_s);
-  std::vector<Eigen::Vector3d> b(n);
-  for (Eigen::Vector3d& b_k : b) b_k = process.next(rng);
-  return b;
-}
-
 Eigen::Vector3d applyScaleMisalignment(const Eigen::Matrix3d& M, const Eigen::Vector3d& x) {
   if (isAllZero(M)) return x;
   return (Eigen::Matrix3d::Identity() + M) * x;

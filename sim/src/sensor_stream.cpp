@@ -228,6 +228,12 @@ SensorModel& SensorModel::operator=(SensorModel&&) noexcept = default;
 
 void SensorModel::next(const TruthStream& chunk, ImuStream& imu, SensorTruth& series) {
   State& st = *state_;
+  // past the shape, the drops counted and the dt used would not be this stream's
+  if (chunk.size() > st.shape.samples - st.index) {
+    throw std::invalid_argument("sensor model: a chunk of " + std::to_string(chunk.size()) + " samples after " +
+                                std::to_string(st.index) + " goes past the stream's " +
+                                std::to_string(st.shape.samples));
+  }
   imu.clear();
   imu.reserve(chunk.size());
   series = SensorTruth{};

@@ -43,14 +43,6 @@ bool MagLatch::next(double t_s) {
   return latch;
 }
 
-std::vector<bool> magLatchSamples(const TruthStream& truth, double mag_rate_hz) {
-  std::vector<bool> latch(truth.size(), true);
-  if (truth.empty()) return latch;
-  MagLatch latches(truth.front().t_s, mag_rate_hz);
-  for (std::size_t k = 0; k < truth.size(); ++k) latch[k] = latches.next(truth[k].t_s);
-  return latch;
-}
-
 double timestampError(double sigma_s, double bound_s, Rng& rng) {
   double e = 0.0;
   do {

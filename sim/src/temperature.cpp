@@ -10,12 +10,6 @@ double temperatureAt(const TemperatureParams& p, double t_since_start_s) {
   return p.end_degC + (p.start_degC - p.end_degC) * std::exp(-t_since_start_s / p.time_constant_s);
 }
 
-std::vector<double> temperatureSeries(const TemperatureParams& p, const TruthStream& truth) {
-  std::vector<double> T(truth.size());
-  for (std::size_t k = 0; k < truth.size(); ++k) T[k] = temperatureAt(p, truth[k].t_s - truth[0].t_s);
-  return T;
-}
-
 void addTemperatureBias(Eigen::Vector3d& bias, const Eigen::Vector3d& coeff_per_degC, double temperature_degC,
                         double reference_degC) {
   if (isAllZero(coeff_per_degC)) return;

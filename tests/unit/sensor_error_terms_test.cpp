@@ -29,6 +29,15 @@ double nominalDt(const TruthStream& truth) {
   return (truth.back().t_s - truth.front().t_s) / static_cast<double>(truth.size() - 1);
 }
 
+/// The GaussMarkov process at n samples.
+std::vector<Vector3d> gaussMarkov(const Vector3d& sigma, const Vector3d& tau_s, double dt_s, std::size_t n,
+                                  Rng& rng) {
+  GaussMarkov process(sigma, tau_s, dt_s);
+  std::vector<Vector3d> b(n);
+  for (Vector3d& b_k : b) b_k = process.next(rng);
+  return b;
+}
+
 /// n samples at 100 Hz with the same omega_B, f_B and h_B throughout.
 TruthStream constantTruth(std::size_t n, const Vector3d& omega_B, const Vector3d& f_B,
                           const Vector3d& h_B) {

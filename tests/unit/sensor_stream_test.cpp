@@ -171,7 +171,9 @@ TEST_P(SensorStream, ChunksConcatenateToMeasureAndKeptTruth) {
     held += (whole[k].fresh & kMagFresh) ? 0 : 1;
     stepped += whole_truth.hard_iron_V_series_uT[k] != params.mag.hard_iron ? 1 : 0;
   }
-  if (params.timing.mag_rate_hz > 0.0) EXPECT_GT(held, 0u);
+  if (params.timing.mag_rate_hz > 0.0) {
+    EXPECT_GT(held, 0u);
+  }
   EXPECT_GT(stepped, 0u);
   EXPECT_LT(stepped, whole.size());
 
@@ -210,6 +212,16 @@ TEST(SensorStreamRefusal, RefusesWhatMeasureRefusesBeforeTheFirstChunk) {
   const TruthStream one(1);
   EXPECT_EQ(refusal([&] { SensorModel(everyTerm(), kSeed, StreamShape{1, 0.0, 0.0, 0.0}); }),
             refusal([&] { measure(one, everyTerm(), kSeed); }));
+}
+
+TEST(SensorStreamRefusal, RefusesSamplesPastTheShape) {
+  const TruthStream truth = truthStream();
+  SensorModel model(everyTerm(), kSeed, shapeOf(truth));
+  MeasuredChunk out;
+  model.next(TruthStream(truth.begin(), truth.end() - 1), out);
+  EXPECT_EQ(refusal([&] { model.next(TruthStream(truth.end() - 2, truth.end()), out); }),
+            "sensor model: a chunk of 2 samples after 2999 goes past the stream's 3000");
+  model.next(TruthStream(truth.end() - 1, truth.end()), out);
 }
 
 }  // namespace

@@ -41,7 +41,11 @@ TEST(TemperatureProfile, ExponentialWarmUpAtHandWorkedPoints) {
   // the series starts at the first sample, whatever its time
   TruthStream truth = makeTruth(3, 10.0);
   for (auto& s : truth) s.t_s += 100.0;
-  const std::vector<double> T = temperatureSeries(p, truth);
+  SensorParams params;
+  params.temperature = p;
+  SensorTruth sensor_truth;
+  measure(truth, params, 1, &sensor_truth);
+  const std::vector<double>& T = sensor_truth.temperature_degC;
   EXPECT_DOUBLE_EQ(T[0], 10.0);
   EXPECT_NEAR(T[2], warmUpAt(0.2), 1e-12);
 }

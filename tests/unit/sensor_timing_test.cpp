@@ -74,9 +74,11 @@ TEST(MagRate, NonDividingRateLatchesAtTheFirstSampleAtOrAfterEachInstant) {
   // 30 Hz on a 100 Hz grid: reading j at t = j / 30 s goes to sample ceil(10 j / 3):
   // j = 1..7 -> 4, 7, 10, 14, 17, 20, 24
   const TruthStream truth = makeTruth(25, 100.0);
-  const std::vector<bool> latch = magLatchSamples(truth, 30.0);
+  MagLatch latches(truth.front().t_s, 30.0);
+  std::vector<bool> latch(truth.size());
   std::vector<std::size_t> at;
-  for (std::size_t k = 0; k < latch.size(); ++k) {
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    latch[k] = latches.next(truth[k].t_s);
     if (latch[k]) at.push_back(k);
   }
   EXPECT_EQ(at, (std::vector<std::size_t>{0, 4, 7, 10, 14, 17, 20, 24}));

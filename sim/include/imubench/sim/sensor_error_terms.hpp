@@ -57,10 +57,6 @@ class GaussMarkov {
   bool started_ = false;
 };
 
-/// The GaussMarkov process at n samples.
-std::vector<Eigen::Vector3d> gaussMarkov(const Eigen::Vector3d& sigma, const Eigen::Vector3d& tau_s,
-                                         double dt_s, std::size_t n, Rng& rng);
-
 /// (I + M) x: scale-factor errors on the diagonal of M, misalignment and cross-axis
 /// sensitivity off it. M = 0 returns x.
 Eigen::Vector3d applyScaleMisalignment(const Eigen::Matrix3d& M, const Eigen::Vector3d& x);

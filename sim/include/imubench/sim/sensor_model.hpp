@@ -282,7 +282,8 @@ struct SensorTruth {
 /// and strictly increasing, if the timing is impossible for the stream (timingProblems(), e.g.
 /// sensor.timing.mag_rate_hz above the sample rate), or if fewer than 2 samples survive the
 /// drops. Fills *sensor_truth if given. With drops the output is shorter than truth: sample k
-/// is truth[sensor_truth->truth_index[k]] (see keptTruth()).
+/// is truth[sensor_truth->truth_index[k]] (see keptTruth()). One chunk of a SensorModel
+/// (sensor_stream.hpp), which gives the same bits for a stream fed in chunks.
 ImuStream measure(const TruthStream& truth, const SensorParams& params, std::uint64_t seed,
                   SensorTruth* sensor_truth = nullptr);
 

@@ -40,7 +40,7 @@ class SensorModel {
   SensorModel& operator=(SensorModel&&) noexcept;
 
   /// The next chunk of the truth stream (chunks in order, shape.samples in all): out cleared, then
-  /// filled with its kept samples.
+  /// filled with its kept samples. Throws std::invalid_argument on a chunk past shape.samples.
   void next(const TruthStream& chunk, MeasuredChunk& out);
   /// As next(chunk, out), without copying the kept truth (series.truth_index names it).
   void next(const TruthStream& chunk, ImuStream& imu, SensorTruth& series);

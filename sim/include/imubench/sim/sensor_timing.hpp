@@ -90,9 +90,6 @@ class MagLatch {
   bool started_ = false;
 };
 
-/// Per truth sample: true where a new magnetometer reading is latched (MagLatch over the stream).
-std::vector<bool> magLatchSamples(const TruthStream& truth, double mag_rate_hz);
-
 /// A member of the truth at time t_s, linearly interpolated between the samples around it and
 /// held at the first/last sample of `samples` outside them. Samples: a random-access container of
 /// TruthSample in time order (a whole stream, or the recent part of one that holds the sample

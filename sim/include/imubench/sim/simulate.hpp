@@ -95,7 +95,8 @@ using SampleProgress = std::function<void(std::size_t done, std::size_t total)>;
 
 /// Simulate the script; the seed drives the random shake. Throws std::runtime_error on a model
 /// that fails to load or lacks the expected body/site/sensors, and on MuJoCo instability;
-/// std::invalid_argument on invalid params or more than kMaxPhysicsSteps steps.
+/// std::invalid_argument on invalid params or more than kMaxPhysicsSteps steps. Drains a Simulation
+/// (simulation.hpp), which gives the same stream chunk by chunk.
 TruthStream simulate(const MotionScript& script, const Environment& env, const SimParams& params,
                      std::uint64_t seed, SimStats* stats = nullptr, const SampleProgress& progress = {});
 

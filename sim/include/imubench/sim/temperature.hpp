@@ -46,9 +46,6 @@ struct TemperatureParams {
 /// T(t) (degC) at time t_since_start_s after the first sample.
 double temperatureAt(const TemperatureParams& p, double t_since_start_s);
 
-/// T_k (degC) at every sample of the truth stream.
-std::vector<double> temperatureSeries(const TemperatureParams& p, const TruthStream& truth);
-
 /// Adds coeff (T - T_ref) to bias (unit of bias per degC, per axis); coeff = 0: untouched.
 void addTemperatureBias(Eigen::Vector3d& bias, const Eigen::Vector3d& coeff_per_degC, double temperature_degC,
                         double reference_degC);
