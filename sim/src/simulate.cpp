@@ -337,6 +337,8 @@ Simulation::Simulation(const MotionScript& script, const Environment& env, const
     : impl_(std::make_unique<Impl>(script, env, params, seed, std::move(progress))) {}
 
 Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 
 StreamShape Simulation::shape() const {
   // the times the stepping loop gives its samples, without stepping (a pass over them)

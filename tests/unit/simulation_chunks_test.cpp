@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "../chunk_bits.hpp"
 #include "imubench/sim/rng.hpp"
+#include "imubench/sim/sensor_stream.hpp"
 #include "imubench/sim/simulation.hpp"
 
 namespace imubench::sim {
@@ -39,7 +41,8 @@ class SimulationChunks : public ::testing::Test {
   /// The stream in chunks of the sizes size(i) for the i-th chunk.
   template <class Size>
   static TruthStream chunked(Size size, SimStats& stats) {
-    Simulation simulation(mixedScript(), env_, params_, kSeed);
+    Simulation made(mixedScript(), env_, params_, kSeed);
+    Simulation simulation(std::move(made));  // a move takes the run along
     TruthStream all, chunk;
     for (std::size_t i = 0; !simulation.done(); ++i) {
       const std::size_t n = simulation.next(size(i), chunk);
@@ -105,6 +108,36 @@ TEST_F(SimulationChunks, ShapeBeforeTheFirstStepIsTheShapeOfTheWholeStream) {
   EXPECT_TRUE(sameBits(shape.nominalDt_s(), expected.nominalDt_s()));
   EXPECT_FALSE(simulation.done());
   EXPECT_EQ(simulation.stats().physics_steps, 0);
+}
+
+TEST_F(SimulationChunks, SimulatedAndMeasuredInChunksIsMeasureOfSimulate) {
+  // the pipeline of a long run: each truth chunk measured as it comes, neither stream ever whole
+  SensorParams sensor;
+  sensor.gyro.bias_random_walk = 1e-3;
+  sensor.accel.bias_instability = Eigen::Vector3d::Constant(2e-3);
+  sensor.mag.hard_iron_step = Eigen::Vector3d(5.0, 0.0, -5.0);
+  sensor.mag.hard_iron_step_time_s = 6.0;
+  sensor.temperature = {20.0, 35.0, 5.0, 25.0};
+  sensor.timing = {25.0, 0.033, 5e-4, 0.1};
+  SensorTruth whole_truth;
+  const ImuStream whole = measure(whole_, sensor, kSeed, &whole_truth);
+
+  Simulation simulation(mixedScript(), env_, params_, kSeed);
+  SensorModel model(sensor, kSeed, simulation.shape());
+  ImuStream imu;
+  SensorTruth sensor_truth;
+  TruthStream truth_chunk;
+  MeasuredChunk measured;
+  while (simulation.next(37, truth_chunk) > 0) {
+    model.next(truth_chunk, measured);
+    imu.insert(imu.end(), measured.imu.begin(), measured.imu.end());
+    appendSeries(sensor_truth, std::move(measured.series));
+  }
+  ASSERT_LT(whole.size(), whole_.size());  // some dropped
+  EXPECT_TRUE(sameSeries(imu, whole));
+  EXPECT_TRUE(sameSeries(sensor_truth.truth_index, whole_truth.truth_index));
+  EXPECT_TRUE(sameSeries(sensor_truth.hard_iron_V_series_uT, whole_truth.hard_iron_V_series_uT));
+  EXPECT_TRUE(sameBits(model.constants().hard_iron_V_uT, whole_truth.hard_iron_V_uT));
 }
 
 TEST_F(SimulationChunks, ShapeHoldsAtRatesWhoseTimesRound) {

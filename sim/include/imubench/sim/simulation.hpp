@@ -23,6 +23,8 @@ class Simulation {
   ~Simulation();  ///< frees MuJoCo's model and data
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
+  Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
 
   /// The stream's shape, known before the first chunk: bit-equal to shapeOf(simulate(...)).
   StreamShape shape() const;
