@@ -21,6 +21,7 @@ target_link_libraries(imubench_metrics PUBLIC imubench_core)
 find_package(ZLIB REQUIRED)
 add_library(imubench_report
   src/plot.cpp
+  src/series_reducer.cpp
   src/png_file.cpp
   src/png_encoder.cpp
   src/figures.cpp

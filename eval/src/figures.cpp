@@ -9,30 +9,12 @@
 
 #include "imubench/core/params.hpp"
 #include "imubench/eval/attitude_error.hpp"
+#include "imubench/eval/series_reducer.hpp"
 
 namespace imubench::eval {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr Rgb kTruthColor{20, 20, 20};
-
-/// A NaN between neighbours more than half a turn apart, so a wrapped angle is not joined across.
-std::vector<double> breakAtWraps(const std::vector<double>& angle_deg, std::vector<double>& x) {
-  std::vector<double> y;
-  std::vector<double> xs;
-  y.reserve(angle_deg.size());
-  xs.reserve(x.size());
-  for (std::size_t i = 0; i < angle_deg.size(); ++i) {
-    if (i > 0 && std::abs(angle_deg[i] - angle_deg[i - 1]) > 180.0) {
-      y.push_back(kNaN);
-      xs.push_back(0.5 * (x[i] + x[i - 1]));
-    }
-    y.push_back(angle_deg[i]);
-    xs.push_back(x[i]);
-  }
-  x = std::move(xs);
-  return y;
-}
 
 }  // namespace
 
@@ -68,31 +50,33 @@ bool plotHeadingDeviation(const std::string& path, std::span<const std::string> 
 
 std::array<Series, 3> eulerSeries(std::span<const double> t_s, std::span<const Eigen::Quaterniond> q_WB) {
   const std::size_t n = std::min(t_s.size(), q_WB.size());
-  std::array<std::vector<double>, 3> deg;
-  for (auto& d : deg) d.reserve(n);
+  // the angles of a finite quaternion are finite, and a non-finite one's all NaN (each reads every
+  // component): the extent of every axis' finite points, without computing the angles twice
+  double x_min = std::numeric_limits<double>::infinity(), x_max = -x_min;
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d e = eulerZyxRad(q_WB[i]) * kRadToDeg;
-    for (std::size_t k = 0; k < 3; ++k) deg[k].push_back(e[static_cast<Eigen::Index>(k)]);
+    if (!std::isfinite(t_s[i]) || !q_WB[i].coeffs().allFinite()) continue;
+    x_min = std::min(x_min, t_s[i]);
+    x_max = std::max(x_max, t_s[i]);
   }
-  std::array<Series, 3> out;
-  for (std::size_t k = 0; k < 3; ++k) {
-    out[k].x.assign(t_s.begin(), t_s.begin() + static_cast<std::ptrdiff_t>(n));
-    out[k].y = breakAtWraps(std::exchange(deg[k], {}), out[k].x);
-    decimateForPlot(out[k]);
-  }
-  return out;
+  EulerReducer reducer(x_min, x_max);
+  for (std::size_t i = 0; i < n; ++i) reducer.add(t_s[i], q_WB[i]);
+  return reducer.result();
 }
 
 bool plotEuler(const std::string& path, std::span<const double> t_s, std::span<const Eigen::Quaterniond> q_true,
                std::span<const Eigen::Quaterniond> q_est, const std::string& estimator_name, std::string* error) {
   const std::size_t n = std::min({t_s.size(), q_true.size(), q_est.size()});
-  return plotEuler(path, eulerSeries(t_s.first(n), q_true.first(n)), t_s.first(n), q_est.first(n), estimator_name,
-                   error);
+  return plotEuler(path, eulerSeries(t_s.first(n), q_true.first(n)), eulerSeries(t_s.first(n), q_est.first(n)),
+                   estimator_name, error);
 }
 
 bool plotEuler(const std::string& path, const std::array<Series, 3>& truth_deg, std::span<const double> t_s,
                std::span<const Eigen::Quaterniond> q_est, const std::string& estimator_name, std::string* error) {
-  std::array<Series, 3> est_deg = eulerSeries(t_s, q_est);
+  return plotEuler(path, truth_deg, eulerSeries(t_s, q_est), estimator_name, error);
+}
+
+bool plotEuler(const std::string& path, const std::array<Series, 3>& truth_deg, std::array<Series, 3> est_deg,
+               const std::string& estimator_name, std::string* error) {
   static constexpr std::array<const char*, 3> kAxis{"roll", "pitch", "yaw"};
   Figure f;
   f.title = "Euler angles (ZYX) of " + estimator_name + " vs truth";

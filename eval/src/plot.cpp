@@ -1,4 +1,5 @@
 #include "imubench/eval/plot.hpp"
+#include "imubench/eval/series_reducer.hpp"
 
 #include "png_file.hpp"
 
@@ -7,7 +8,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <exception>
 #include <functional>
 #include <limits>
@@ -407,73 +407,26 @@ Rgb seriesColor(std::size_t index) {
 
 std::vector<PolylineRun> decimateMinMax(std::span<const double> x, std::span<const double> y, double x_min,
                                         double x_max, int columns) {
-  const std::size_t n = std::min(x.size(), y.size());
-  const double scale = columns / (x_max - x_min);
-  auto column = [&](double v) { return static_cast<long long>(std::floor((v - x_min) * scale)); };
-
-  std::vector<PolylineRun> runs;
-  std::size_t i = 0;
-  while (i < n) {
-    if (!std::isfinite(x[i]) || !std::isfinite(y[i])) {
-      ++i;
-      continue;
-    }
-    std::size_t end = i;
-    while (end < n && std::isfinite(x[end]) && std::isfinite(y[end])) ++end;
-    PolylineRun run;
-    // few samples per column of the piece's own span (a wrapped angle breaks into many short but
-    // dense pieces): every sample is drawn
-    const auto spanned = static_cast<std::size_t>(std::llabs(column(x[end - 1]) - column(x[i]))) + 1;
-    if (end - i <= 4 * spanned) {
-      run.x.assign(x.begin() + static_cast<std::ptrdiff_t>(i), x.begin() + static_cast<std::ptrdiff_t>(end));
-      run.y.assign(y.begin() + static_cast<std::ptrdiff_t>(i), y.begin() + static_cast<std::ptrdiff_t>(end));
-    } else {
-      run.reduced = true;
-      // one bucket = consecutive samples in one pixel column
-      for (std::size_t b = i; b < end;) {
-        const long long col = column(x[b]);
-        std::size_t e = b, lo = b, hi = b;
-        while (e < end && column(x[e]) == col) {
-          if (y[e] < y[lo]) lo = e;
-          if (y[e] > y[hi]) hi = e;
-          ++e;
-        }
-        std::array<std::size_t, 4> keep{b, std::min(lo, hi), std::max(lo, hi), e - 1};
-        for (std::size_t k = 0; k < keep.size(); ++k) {
-          if (k > 0 && keep[k] == keep[k - 1]) continue;
-          run.x.push_back(x[keep[k]]);
-          run.y.push_back(y[keep[k]]);
-        }
-        b = e;
-      }
-    }
-    runs.push_back(std::move(run));
-    i = end;
-  }
-  return runs;
+  // each piece held whole to its end: any x, in any order (the renderer's x range may cut the data)
+  MinMaxPieces pieces(x_min, x_max, columns, true);
+  for (std::size_t i = 0; i < std::min(x.size(), y.size()); ++i) pieces.add(x[i], y[i]);
+  return pieces.runs();
 }
 
 void decimateForPlot(Series& series) {
+  if (series.style == SeriesStyle::kMarkers) return;
   const std::size_t n = std::min(series.x.size(), series.y.size());
-  if (series.style == SeriesStyle::kMarkers || n <= 4 * static_cast<std::size_t>(kKeptColumns)) return;
   double x_min = std::numeric_limits<double>::infinity(), x_max = -x_min;
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(series.x[i]) || !std::isfinite(series.y[i])) continue;
     x_min = std::min(x_min, series.x[i]);
     x_max = std::max(x_max, series.x[i]);
   }
-  if (!(x_max > x_min)) return;
-  std::vector<double> x, y;
-  for (const PolylineRun& run : decimateMinMax(series.x, series.y, x_min, x_max, kKeptColumns)) {
-    if (!x.empty()) {
-      x.push_back(0.5 * (x.back() + run.x.front()));
-      y.push_back(std::numeric_limits<double>::quiet_NaN());
-    }
-    x.insert(x.end(), run.x.begin(), run.x.end());
-    y.insert(y.end(), run.y.begin(), run.y.end());
-  }
-  series.x = std::move(x);
-  series.y = std::move(y);
+  SeriesReducer reducer(x_min, x_max);
+  for (std::size_t i = 0; i < n; ++i) reducer.add(series.x[i], series.y[i]);
+  Series reduced = reducer.result();
+  series.x = std::move(reduced.x);
+  series.y = std::move(reduced.y);
 }
 
 namespace {

@@ -32,6 +32,10 @@ bool plotEuler(const std::string& path, const std::array<Series, 3>& truth_deg, 
                std::span<const Eigen::Quaterniond> q_est, const std::string& estimator_name,
                std::string* error = nullptr);
 
+/// plotEuler with the estimate's eulerSeries() given too, e.g. reduced online (EulerReducer).
+bool plotEuler(const std::string& path, const std::array<Series, 3>& truth_deg, std::array<Series, 3> est_deg,
+               const std::string& estimator_name, std::string* error = nullptr);
+
 /// One panel of arbitrary series (e.g. |h^| of the EKF, or xi_a and xi_m, over time).
 bool plotSeries(const std::string& path, const std::string& title, const std::string& x_label,
                 const std::string& y_label, std::span<const Series> series, std::string* error = nullptr);
