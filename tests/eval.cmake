@@ -18,3 +18,6 @@ imubench_add_test(score_metrics_test
 imubench_add_test(phase_split_test
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/phase_split_test.cpp
   LIBS imubench::metrics)
+imubench_add_test(series_reducer_test
+  SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/unit/series_reducer_test.cpp
+  LIBS imubench::report)
