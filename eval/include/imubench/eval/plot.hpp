@@ -114,6 +114,7 @@ inline constexpr int kKeptColumns = 4096;
 /// Reduces a line series (not markers) to decimateMinMax over kKeptColumns columns of its own x
 /// range, the pieces joined again by NaN breaks: a figure built from it holds a few thousand
 /// points whatever the run's length. x must be ascending; a short series is left as it is.
+/// SeriesReducer (series_reducer.hpp) does the same sample by sample.
 void decimateForPlot(Series& series);
 
 }  // namespace imubench::eval
