@@ -123,14 +123,18 @@ bool SeriesReducer::reduces() const { return ranged_ && count_ > 4 * static_cast
 
 void SeriesReducer::add(double x, double y) {
   ++count_;
-  if (ranged_) pieces_.add(x, y);
   if (!reduces()) {
     raw_x_.push_back(x);
     raw_y_.push_back(y);
-  } else if (!raw_x_.empty()) {  // too long to be left as it is: the pieces replace it
+    return;
+  }
+  // the pieces start when the series grows too long to be left as it is, so a short one costs a copy
+  if (!raw_x_.empty()) {
+    for (std::size_t i = 0; i < raw_x_.size(); ++i) pieces_.add(raw_x_[i], raw_y_[i]);
     raw_x_ = {};
     raw_y_ = {};
   }
+  pieces_.add(x, y);
 }
 
 std::size_t SeriesReducer::count() const { return count_; }
