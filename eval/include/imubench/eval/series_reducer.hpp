@@ -53,8 +53,10 @@ class MinMaxPieces {
 };
 
 /// A line series reduced as it arrives: bit-identical to decimateForPlot() of the whole series when the
-/// given [x_min, x_max] is the extent of the series' finite (x, y) points; bounded memory (about
-/// 12 * (columns + 1) points at most) when its x ascend. With !(x_max > x_min) the series is kept whole.
+/// given [x_min, x_max] is the extent of the series' finite (x, y) points; bounded memory (at most
+/// 12 * (columns + 1) points when its x lie in the range). Other ranges: decimateMinMax() over them,
+/// joined, exact for x below x_min but not for a piece that x beyond x_max would make sparse again
+/// (its raw samples are gone by then). With !(x_max > x_min) the series is kept whole.
 class SeriesReducer {
  public:
   SeriesReducer(double x_min, double x_max, int columns = kKeptColumns);
