@@ -6,22 +6,31 @@
 
 namespace imubench::eval {
 
+AttitudeError RunAttitudeScorer::add(double t_s, Phase phase, const Eigen::Quaterniond& q_true_WB,
+                                     const Eigen::Quaterniond& q_est_WB) {
+  const ScoredSample sample = scoredSample(q_est_WB, q_true_WB);
+  heading_signed_rad_.push_back(sample.error.heading_signed_rad);
+  if (t_s - t_first_s_ >= warmup_s_) {  // scoringMask()'s rule
+    all_.add(sample);
+    (phase == Phase::kFreeAcceleration ? inside_ : outside_).add(sample);
+  }
+  return sample.error;
+}
+
+RunAttitudeScore RunAttitudeScorer::result() {
+  RunAttitudeScore score;
+  score.all = all_.result();
+  score.free_accel = {inside_.result(), outside_.result()};
+  score.heading_signed_rad = std::move(heading_signed_rad_);
+  return score;
+}
+
 RunAttitudeScore scoreRunAttitude(const TruthStream& truth, std::span<const Eigen::Quaterniond> q_est_WB,
                                   double warmup_s) {
   const std::size_t n = std::min(truth.size(), q_est_WB.size());
-  RunAttitudeScore score;
-  score.heading_signed_rad.resize(n);
-  AttitudeAccumulator all, inside, outside;
-  for (std::size_t i = 0; i < n; ++i) {
-    const ScoredSample sample = scoredSample(q_est_WB[i], truth[i].q_WB);
-    score.heading_signed_rad[i] = sample.error.heading_signed_rad;
-    if (!(truth[i].t_s - truth.front().t_s >= warmup_s)) continue;  // scoringMask()'s rule
-    all.add(sample);
-    (truth[i].phase == Phase::kFreeAcceleration ? inside : outside).add(sample);
-  }
-  score.all = all.result();
-  score.free_accel = {inside.result(), outside.result()};
-  return score;
+  RunAttitudeScorer scorer(n > 0 ? truth.front().t_s : 0.0, warmup_s, n);
+  for (std::size_t i = 0; i < n; ++i) scorer.add(truth[i].t_s, truth[i].phase, truth[i].q_WB, q_est_WB[i]);
+  return scorer.result();
 }
 
 std::vector<LabelledMetrics> scoreByLabel(std::span<const Eigen::Quaterniond> q_est,

@@ -413,18 +413,22 @@ std::vector<PolylineRun> decimateMinMax(std::span<const double> x, std::span<con
   return pieces.runs();
 }
 
-void decimateForPlot(Series& series) {
-  if (series.style == SeriesStyle::kMarkers) return;
-  const std::size_t n = std::min(series.x.size(), series.y.size());
+Series reducedLine(std::span<const double> x, std::span<const double> y, double y_scale) {
+  const std::size_t n = std::min(x.size(), y.size());
   double x_min = std::numeric_limits<double>::infinity(), x_max = -x_min;
   for (std::size_t i = 0; i < n; ++i) {
-    if (!std::isfinite(series.x[i]) || !std::isfinite(series.y[i])) continue;
-    x_min = std::min(x_min, series.x[i]);
-    x_max = std::max(x_max, series.x[i]);
+    if (!std::isfinite(x[i]) || !std::isfinite(y[i] * y_scale)) continue;
+    x_min = std::min(x_min, x[i]);
+    x_max = std::max(x_max, x[i]);
   }
   SeriesReducer reducer(x_min, x_max);
-  for (std::size_t i = 0; i < n; ++i) reducer.add(series.x[i], series.y[i]);
-  Series reduced = reducer.result();
+  for (std::size_t i = 0; i < n; ++i) reducer.add(x[i], y[i] * y_scale);
+  return reducer.result();
+}
+
+void decimateForPlot(Series& series) {
+  if (series.style == SeriesStyle::kMarkers) return;
+  Series reduced = reducedLine(series.x, series.y);
   series.x = std::move(reduced.x);
   series.y = std::move(reduced.y);
 }

@@ -27,6 +27,28 @@ struct RunAttitudeScore {
   std::vector<double> heading_signed_rad;   ///< every sample's AttitudeError::heading_signed_rad (NaN: not scorable)
 };
 
+/// scoreRunAttitude() a sample at a time, so that a run streamed in chunks scores without holding
+/// its truth or estimates: the same sums in the same order, so the same bits.
+class RunAttitudeScorer {
+ public:
+  /// t_first_s: the run's first truth sample, from which warmup_s counts; expected_samples sizes the
+  /// heading column once.
+  RunAttitudeScorer(double t_first_s, double warmup_s, std::size_t expected_samples = 0)
+      : t_first_s_(t_first_s), warmup_s_(warmup_s) {
+    heading_signed_rad_.reserve(expected_samples);
+  }
+  /// The estimate q_est_WB at t_s against the truth q_true_WB there (labelled phase); returns the
+  /// sample's error (its heading_rad, unsigned, is what the disturbance scores read).
+  AttitudeError add(double t_s, Phase phase, const Eigen::Quaterniond& q_true_WB, const Eigen::Quaterniond& q_est_WB);
+  /// The scores; heading_signed_rad is moved out (call once, at the end).
+  RunAttitudeScore result();
+
+ private:
+  double t_first_s_, warmup_s_;
+  AttitudeAccumulator all_, inside_, outside_;
+  std::vector<double> heading_signed_rad_;
+};
+
 /// q_est_WB[i] is the estimate at truth[i].t_s (the shorter stream rules). warmup_s counts from the
 /// first truth sample, as in scoringMask(). free_accel.inside.samples_scored == 0 when the run has
 /// no free-acceleration sample after the warm-up (its figures are then NaN).

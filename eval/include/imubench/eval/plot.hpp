@@ -115,6 +115,9 @@ inline constexpr int kKeptColumns = 4096;
 /// range, the pieces joined again by NaN breaks: a figure built from it holds a few thousand
 /// points whatever the run's length. x must be ascending; a short series is left as it is.
 /// SeriesReducer (series_reducer.hpp) does the same sample by sample.
+/// decimateForPlot() of a line series through (x, y_scale * y) (the shorter rules), read in place:
+/// a long series is never copied whole, nor scaled into a copy.
+Series reducedLine(std::span<const double> x, std::span<const double> y, double y_scale = 1.0);
 void decimateForPlot(Series& series);
 
 }  // namespace imubench::eval
