@@ -27,6 +27,7 @@ add_library(imubench_app STATIC
   src/params_doc.cpp
   src/csv.cpp
   src/estimate_csv.cpp
+  src/estimator_stepper.cpp
   src/numeric_csv.cpp
   src/json.cpp
   src/run_folder.cpp
@@ -35,6 +36,7 @@ add_library(imubench_app STATIC
   src/preflight.cpp
   src/summary.cpp
   src/run.cpp
+  src/run_columns.cpp
   src/run_metrics.cpp
   src/tree_path.cpp
   src/scenario_template.cpp

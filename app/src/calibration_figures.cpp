@@ -30,24 +30,24 @@ struct FieldSet {
   std::optional<eval::MagCalibration> calibration;
 
   /// |h| of every reading, raw or corrected h = W^-1 (m - V) (uT).
-  std::vector<double> norms(const ImuStream& imu) const {
-    std::vector<double> r(imu.size());
+  std::vector<double> norms(const std::vector<Eigen::Vector3d>& m_uT) const {
+    std::vector<double> r(m_uT.size());
     if (!calibration) {
-      for (std::size_t k = 0; k < imu.size(); ++k) r[k] = imu[k].mag_B.norm();
+      for (std::size_t k = 0; k < m_uT.size(); ++k) r[k] = m_uT[k].norm();
       return r;
     }
     const auto lu = calibration->W.partialPivLu();
-    for (std::size_t k = 0; k < imu.size(); ++k) r[k] = lu.solve(imu[k].mag_B - calibration->V_uT).norm();
+    for (std::size_t k = 0; k < m_uT.size(); ++k) r[k] = lu.solve(m_uT[k] - calibration->V_uT).norm();
     return r;
   }
 
   /// The readings the point-cloud figure draws (every step-th of at most max_points), raw or corrected.
-  eval::PointCloud cloud(const ImuStream& imu, std::size_t max_points) const {
+  eval::PointCloud cloud(const std::vector<Eigen::Vector3d>& m_uT, std::size_t max_points) const {
     eval::PointCloud c{name, {}};
-    const std::size_t step = std::max<std::size_t>(1, (imu.size() + max_points - 1) / max_points);
+    const std::size_t step = std::max<std::size_t>(1, (m_uT.size() + max_points - 1) / max_points);
     const auto lu = calibration ? calibration->W.partialPivLu() : Eigen::PartialPivLU<Eigen::Matrix3d>();
-    for (std::size_t k = 0; k < imu.size(); k += step) {
-      c.points_uT.push_back(calibration ? Eigen::Vector3d(lu.solve(imu[k].mag_B - calibration->V_uT)) : imu[k].mag_B);
+    for (std::size_t k = 0; k < m_uT.size(); k += step) {
+      c.points_uT.push_back(calibration ? Eigen::Vector3d(lu.solve(m_uT[k] - calibration->V_uT)) : m_uT[k]);
     }
     return c;
   }
@@ -58,14 +58,15 @@ constexpr std::size_t kCloudPoints = 2000;
 
 }  // namespace
 
-void addCalibrationFigures(const Scenario& scenario, const TruthStream& truth, const ImuStream& imu,
+void addCalibrationFigures(const Scenario& scenario, const RunColumns& columns,
                            const std::vector<EstimatorResult>& results, const EllipsoidBaseline& ellipsoid,
                            FigureJobs& figures) {
   const auto ekf = std::find_if(results.begin(), results.end(), [](const auto& r) { return r.calibration.has_value(); });
   const bool fit = ellipsoid.calibration.has_value();
   if (ekf == results.end() && !fit) return;
   const double M = scenario.environment.field_magnitude_uT;
-  const std::vector<double> t = sampleTimes(truth);
+  const std::vector<double>& t = columns.t_s;
+  const std::vector<Eigen::Vector3d>& m_uT = columns.m_B_uT;
 
   // the three data sets of figs. 6 and 7, drawn from the readings as each figure is built (not
   // kept as whole clouds: three vectors a sample for the life of the figure jobs)
@@ -73,7 +74,7 @@ void addCalibrationFigures(const Scenario& scenario, const TruthStream& truth, c
   if (fit) sets.push_back({"ellipsoid fit", eval::MagCalibration{ellipsoid.fit.correction.inverse(), ellipsoid.fit.hard_iron_uT}});
   if (ekf != results.end()) sets.push_back({ekf->spec.name + " (final)", finalCalibration(*ekf)});
   std::vector<eval::PointCloud> clouds;
-  for (const FieldSet& set : sets) clouds.push_back(set.cloud(imu, kCloudPoints));
+  for (const FieldSet& set : sets) clouds.push_back(set.cloud(m_uT, kCloudPoints));
   figures.add("calibration_point_clouds.png", [clouds = std::move(clouds), M](const std::string& path, std::string* error) {
     return eval::plotPointCloudProjections(path, "Magnetometer readings: raw and calibrated, with the ideal circle |h| = M",
                                            clouds, M, kCloudPoints, error);
@@ -83,7 +84,7 @@ void addCalibrationFigures(const Scenario& scenario, const TruthStream& truth, c
   distance.title = "Distance from the ideal sphere, |h^| - M";
   distance.x_label = "time (s)";
   for (const FieldSet& set : sets) {
-    std::vector<double> d = set.norms(imu);
+    std::vector<double> d = set.norms(m_uT);
     for (double& r : d) r -= M;
     eval::Panel p;
     p.y_label = set.name + " (uT)";
@@ -104,7 +105,7 @@ void addCalibrationFigures(const Scenario& scenario, const TruthStream& truth, c
     const double t_start = t[pc.start];
     const double t_end = std::min(t.back(), t_start + 5.0);
     std::vector<double> tw, h_online, h_wv;
-    const std::vector<double> final_norm = sets.back().norms(imu);
+    const std::vector<double> final_norm = sets.back().norms(m_uT);
     for (std::size_t k = pc.start > 50 ? pc.start - 50 : 0; k < t.size() && t[k] <= t_end; ++k) {
       tw.push_back(t[k]);
       h_online.push_back(norm[k] > 0.0 ? norm[k] : std::nan(""));
@@ -113,8 +114,8 @@ void addCalibrationFigures(const Scenario& scenario, const TruthStream& truth, c
     eval::Panel p;
     p.y_label = "|h| (uT)";
     p.series = {lineSeries("|h^| online (" + ekf->spec.name + ")", tw, h_online), lineSeries("|h_wv|, final estimate", tw, h_wv),
-                lineSeries("level " + formatNumber("%.2f", pc.level_uT) + " uT", {tw.front(), tw.back()},
-                       {pc.level_uT, pc.level_uT})};
+                lineSeries("level " + formatNumber("%.2f", pc.level_uT) + " uT", std::vector<double>{tw.front(), tw.back()},
+                       std::vector<double>{pc.level_uT, pc.level_uT})};
     eval::Figure f;
     f.v_lines.push_back({t_start, "calibration starts"});
     if (std::isfinite(pc.samples)) {

@@ -19,12 +19,10 @@ void FigureJobs::add(const std::string& file, eval::Figure figure) {
   });
 }
 
-eval::Series lineSeries(std::string name, std::vector<double> x, std::vector<double> y) {
-  eval::Series s;
+eval::Series lineSeries(std::string name, std::span<const double> x, std::span<const double> y, double y_scale) {
+  // a figure waits for its job: it keeps a few thousand points, not the run
+  eval::Series s = eval::reducedLine(x, y, y_scale);
   s.name = std::move(name);
-  s.x = std::move(x);
-  s.y = std::move(y);
-  eval::decimateForPlot(s);  // a figure waits for its job: it keeps a few thousand points, not the run
   return s;
 }
 
@@ -34,7 +32,7 @@ std::vector<eval::Series> channelSeries(const std::vector<EstimatorResult>& resu
   for (const auto& r : results) {
     std::vector<double> y = r.channel(channel);
     if (y.empty()) continue;
-    series.push_back(lineSeries(r.spec.name + " " + label, t, std::move(y)));
+    series.push_back(lineSeries(r.spec.name + " " + label, t, y));
   }
   return series;
 }
@@ -47,12 +45,6 @@ const std::vector<std::string>& figureChannels() {
     return n;
   }();
   return names;
-}
-
-std::vector<double> sampleTimes(const TruthStream& truth) {
-  std::vector<double> t(truth.size());
-  for (std::size_t k = 0; k < truth.size(); ++k) t[k] = truth[k].t_s;
-  return t;
 }
 
 }  // namespace imubench::app

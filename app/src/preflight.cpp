@@ -15,18 +15,23 @@
 namespace imubench::app {
 namespace {
 
-// Memory model of a run, set against the peak RSS (/usr/bin/time) of paper_desk_rotation_9axis
-// (67,001 samples, 8 estimators, 40 channels kept: 149 MB, estimated 252 MB) and static_long
-// (720,001 samples, 1 estimator, no channel kept: 383 MB, estimated 611 MB), both with their PNGs:
-// the truth (160 bytes a sample), the imu stream (88) and the sensor truth (89) for the whole run,
-// scoring and figure transients, and per estimator its estimate, the channels it keeps in memory
-// (keptInMemory(): its est_*.csv is streamed, the other channels are never held) and scores.
-// Figures keep decimated series only (eval::decimateForPlot). It errs high (by about 60 %)
-// rather than low.
-constexpr double kBaseBytes = 64e6;                  // the process before the run: libraries, model
-constexpr double kBytesPerSample = 560.0;            // truth, imu, sensor truth, scoring transients
-constexpr double kBytesPerEstimatorSample = 200.0;   // q, heading errors, scores, an Euler figure's angles
-constexpr double kBytesPerChannelSample = 16.0;      // a kept diagnostic value and its copy for scoring
+// Memory model of a run (runScenario() streams its stages in chunks and holds per sample only the
+// columns its whole-series scores and figures read, run_columns.hpp), set against the peak RSS
+// (/usr/bin/time) with PNGs of static_day (8,640,001 samples, mahony6, no magnetometer columns:
+// 184 MB), static_long (720,001 samples, the same) and paper_desk_rotation_9axis (67,001 samples,
+// 8 estimators, 40 channels kept, the magnetometer and the stream for the two fitted estimators):
+// the time and phase columns and a figure's transient, the readings and true field (and V) when
+// the run reads the magnetometer, the kept stream when *_ellipsoid estimators step after it, and
+// per estimator its heading errors, the channels it keeps (keptInMemory(): its est_*.csv is
+// streamed, the other channels are never held, each kept one copied once for a score or figure)
+// and, for one that calibrates, its per-sample estimates while it is scored. It errs high.
+constexpr double kBaseBytes = 64e6;                    // the process before the run: libraries, model
+constexpr double kBytesPerSample = 16.0;               // t, phase, labels
+constexpr double kBytesPerMagSample = 96.0;            // m_B, h_B, V; the scoring mask
+constexpr double kBytesPerKeptStreamSample = 128.0;    // the imu sample and true attitude, for the fitted
+constexpr double kBytesPerEstimatorSample = 16.0;      // signed and unsigned heading error
+constexpr double kBytesPerCalibratingSample = 112.0;   // W^, V^ and the direction error while scored
+constexpr double kBytesPerChannelSample = 16.0;        // a kept diagnostic value and its copy for scoring
 constexpr double kBytesPerSegment = 1024.0;          // expanded timeline and its seeded data
 constexpr double kChannelsUnknown = 32.0;            // kept channels assumed when not constructed
 constexpr double kSecondsPerPhysicsStep = 2.2e-6;    // random_handling.yaml, README
@@ -55,6 +60,14 @@ double channelsOf(const EstimatorSpec& spec, bool construct) {
       std::count_if(names.begin(), names.end(), [](std::string_view name) { return keptInMemory(std::string(name), true); }));
 }
 
+/// Whether an estimator of spec exposes V^ and W^ (assumed without constructing it).
+bool calibrates(const EstimatorSpec& spec, bool construct) {
+  if (!construct) return true;
+  std::vector<std::string> names;
+  for (const auto name : makeEstimator(spec)->diagnosticNames()) names.emplace_back(name);
+  return exposesCalibration(names);
+}
+
 RunCost estimate(const Scenario& scenario, bool construct_estimators) {
   const sim::TimelineSize timeline = sim::timelineSize(scenario.motion);
   RunCost cost;
@@ -62,9 +75,13 @@ RunCost estimate(const Scenario& scenario, bool construct_estimators) {
   cost.samples = scenario.simulation.sampleCount(timeline.duration_s);
   cost.physics_steps = scenario.simulation.physicsStepCount(timeline.duration_s);
   cost.timeline_segments = timeline.segments;
+  // the rough estimate (estimators not constructed, the timeline not expanded) assumes the worst
   double per_sample = kBytesPerSample;
+  if (!construct_estimators || readsMagnetometer(scenario)) per_sample += kBytesPerMagSample;
+  if (!construct_estimators || streamsWithFit(scenario)) per_sample += kBytesPerKeptStreamSample;
   for (const auto& spec : scenario.estimators) {
     per_sample += kBytesPerEstimatorSample + kBytesPerChannelSample * channelsOf(spec, construct_estimators);
+    if (calibrates(spec, construct_estimators)) per_sample += kBytesPerCalibratingSample;
   }
   cost.memory_bytes = kBaseBytes + per_sample * cost.samples + kBytesPerSegment * timeline.segments;
   return cost;

@@ -14,17 +14,21 @@
 #include "imubench/app/calibration_figures.hpp"
 #include "imubench/app/csv.hpp"
 #include "imubench/app/estimate_csv.hpp"
+#include "imubench/app/estimator_stepper.hpp"
 #include "imubench/app/figure_jobs.hpp"
 #include "imubench/app/json.hpp"
 #include "imubench/app/parallel.hpp"
 #include "imubench/app/progress.hpp"
 #include "imubench/app/preflight.hpp"
+#include "imubench/app/run_columns.hpp"
 #include "imubench/app/run_figures.hpp"
 #include "imubench/app/run_folder.hpp"
 #include "imubench/app/sample_digits.hpp"
 #include "imubench/app/summary.hpp"
 #include "imubench/core/format.hpp"
 #include "imubench/estimator/quaternion.hpp"
+#include "imubench/sim/sensor_stream.hpp"
+#include "imubench/sim/simulation.hpp"
 
 namespace fs = std::filesystem;
 
@@ -43,33 +47,43 @@ std::string fixed(double x, int decimals) {
   return buf;
 }
 
-void writeImuCsv(const fs::path& path, const ImuStream& imu) {
-  CsvWriter csv(path, {"t", "gyr_x", "gyr_y", "gyr_z", "acc_x", "acc_y", "acc_z", "mag_x", "mag_y", "mag_z"});
+const std::vector<std::string>& imuColumns() {
+  static const std::vector<std::string> c = {"t",     "gyr_x", "gyr_y", "gyr_z", "acc_x",
+                                             "acc_y", "acc_z", "mag_x", "mag_y", "mag_z"};
+  return c;
+}
+
+const std::vector<std::string>& truthColumns() {
+  static const std::vector<std::string> c = {"t",   "q_w", "q_x", "q_y", "q_z", "omega_x", "omega_y", "omega_z",
+                                             "f_x", "f_y", "f_z", "h_x", "h_y", "h_z",     "p_x",     "p_y",
+                                             "p_z", "phase", "disturbance", "temperature_degC", "saturated"};
+  return c;
+}
+
+/// imu.csv's rows of the samples.
+void imuRows(CsvWriter& csv, const ImuStream& imu) {
   for (const auto& s : imu) {
     csv << s.t_s << s.gyr_B.x() << s.gyr_B.y() << s.gyr_B.z() << s.acc_B.x() << s.acc_B.y() << s.acc_B.z()
         << s.mag_B.x() << s.mag_B.y() << s.mag_B.z();
     csv.endRow();
   }
-  csv.close();
 }
 
-void writeTruthCsv(const fs::path& path, const TruthStream& truth, const sim::SensorTruth& sensor_truth) {
-  const std::vector<std::string> columns = {"t",   "q_w", "q_x", "q_y", "q_z", "omega_x", "omega_y", "omega_z",
-                                            "f_x", "f_y", "f_z", "h_x", "h_y", "h_z",     "p_x",     "p_y",
-                                            "p_z", "phase", "disturbance", "temperature_degC", "saturated"};
-  CsvWriter csv(path, columns, sampleDigits(columns.size()));
+/// truth.csv's rows of the kept samples, their sensor-truth series aligned.
+void truthRows(CsvWriter& csv, const TruthStream& truth, const sim::SensorTruth& series) {
   for (std::size_t k = 0; k < truth.size(); ++k) {
     const TruthSample& s = truth[k];
     csv << s.t_s << s.q_WB.w() << s.q_WB.x() << s.q_WB.y() << s.q_WB.z() << s.omega_B.x() << s.omega_B.y()
         << s.omega_B.z() << s.f_B.x() << s.f_B.y() << s.f_B.z() << s.h_B.x() << s.h_B.y() << s.h_B.z()
         << s.p_W.x() << s.p_W.y() << s.p_W.z() << phaseName(s.phase)
         << static_cast<double>(s.disturbance)  // bitmask: bit i = disturbances[i] active
-        << sensor_truth.temperature_degC[k]
-        << static_cast<double>(sensor_truth.saturated[k]);  // bitmask: 1 gyro, 2 accel, 4 mag
+        << series.temperature_degC[k]
+        << static_cast<double>(series.saturated[k]);  // bitmask: 1 gyro, 2 accel, 4 mag
     csv.endRow();
   }
-  csv.close();
 }
+
+CsvWriter truthCsv(const fs::path& path) { return CsvWriter(path, truthColumns(), sampleDigits(truthColumns().size())); }
 
 struct Stage {
   std::string name;
@@ -105,34 +119,15 @@ const std::vector<std::string>& scoredChannels() {
 template <class StepDt, class Keep>
 EstimatorResult stepEstimator(const EstimatorSpec& spec, const ImuStream& imu, StepDt dt_s, Keep keep,
                               const fs::path& csv_path, Progress* progress) {
-  EstimatorResult r;
-  r.spec = spec;
-  const auto estimator = makeEstimator(spec);
-  estimator->reset();
-  std::vector<std::string> names;
-  std::vector<std::size_t> kept;  // indices into names
-  for (const auto name : estimator->diagnosticNames()) {
-    names.emplace_back(name);
-    if (!keep(names.back())) continue;
-    kept.push_back(names.size() - 1);
-    r.diagnostic_names.push_back(names.back());
-  }
-  std::optional<EstimateCsv> csv;
-  if (!csv_path.empty()) csv.emplace(csv_path, names);
-  const std::size_t m = kept.size();
-  std::vector<double> row(names.size());
-  r.q_WB.resize(imu.size());
-  r.diagnostics.resize(imu.size() * m);
+  EstimatorStepper stepper(spec, keep, csv_path, imu.size());
+  std::vector<Eigen::Quaterniond> q_WB(imu.size());
   for (std::size_t k = 0; k < imu.size(); ++k) {
-    estimator->step(imu[k], dt_s(k));
-    r.q_WB[k] = estimator->q_WB();
-    estimator->diagnostics(std::span<double>(row));
-    for (std::size_t j = 0; j < m; ++j) r.diagnostics[k * m + j] = row[kept[j]];
-    if (csv) csv->row(imu[k].t_s, r.q_WB[k], row);
+    q_WB[k] = stepper.step(imu[k], dt_s(k));
     if (progress != nullptr && (k + 1) % kProgressChunk == 0) progress->advance(kProgressChunk);
   }
   if (progress != nullptr) progress->advance(imu.size() % kProgressChunk);
-  if (csv) csv->close();
+  EstimatorResult r = stepper.finish();
+  r.q_WB = std::move(q_WB);
   return r;
 }
 
@@ -169,7 +164,7 @@ std::vector<double> EstimatorResult::channel(const std::string& name) const {
   if (it == diagnostic_names.end()) return {};
   const std::size_t j = static_cast<std::size_t>(it - diagnostic_names.begin());
   const std::size_t m = diagnostic_names.size();
-  std::vector<double> y(q_WB.size());
+  std::vector<double> y(diagnostics.size() / m);
   for (std::size_t k = 0; k < y.size(); ++k) y[k] = diagnostics[k * m + j];
   return y;
 }
@@ -233,25 +228,12 @@ std::vector<eval::MagCalibration> effectiveMagCalibrations(const sim::SensorTrut
   return series;
 }
 
-void scoreEstimator(EstimatorResult& r, const TruthStream& truth, const ImuStream& imu,
-                    const sim::SensorTruth& sensor_truth, const eval::EvalParams& params,
+void scoreEstimator(EstimatorResult& r, const RunColumns& c, const eval::EvalParams& params,
                     const eval::CalibrationWindowParams& window) {
-  std::vector<double> t(truth.size());
-  std::vector<Phase> phase(truth.size());
-  for (std::size_t k = 0; k < truth.size(); ++k) {
-    t[k] = truth[k].t_s;
-    phase[k] = truth[k].phase;
-  }
-  const auto mask = eval::scoringMask(t, params.warmup_s);
-  eval::RunAttitudeScore attitude = eval::scoreRunAttitude(truth, r.q_WB, params.warmup_s);
-  r.attitude = attitude.all;
-  r.free_accel = attitude.free_accel;
-  r.heading_error_signed_rad = std::move(attitude.heading_signed_rad);
-  r.stops = eval::stopDeviation(t, phase, r.heading_error_signed_rad, params);
-  r.invalid = eval::countInvalidEstimates(r.q_WB);
+  const std::vector<double>& t = c.t_s;
+  r.stops = eval::stopDeviation(t, c.phase, r.heading_error_signed_rad, params);
   if (r.invalid.samples > 0) {
     // the stop means skip NaN samples (for logs with gaps); an estimator that broke must not score
-    r.first_invalid_t_s = t[std::min(r.invalid.first, t.size() - 1)];
     r.stops.start_deviation_deg = r.stops.final_deviation_deg = r.stops.max_abs_deviation_deg =
         r.stops.drift_rate_deg_per_min = std::numeric_limits<double>::quiet_NaN();
     r.stops.valid = false;
@@ -261,12 +243,13 @@ void scoreEstimator(EstimatorResult& r, const TruthStream& truth, const ImuStrea
   const auto calibrated = r.channel("mag_calibrated");
   for (std::size_t k = 0; k < calibrated.size(); ++k) {
     if (calibrated[k] > 0.5) {
-      r.mag_calibrated_time_s = truth[k].t_s;
+      r.mag_calibrated_time_s = t[k];
       break;
     }
   }
 
-  if (r.q_WB.empty() || !exposesCalibration(r.diagnostic_names)) return;
+  const std::size_t samples = r.heading_error_signed_rad.size();
+  if (samples == 0 || !exposesCalibration(r.diagnostic_names)) return;
   // V^ then W^ row-major, read from the rows in place (not copied out channel by channel first)
   std::vector<std::size_t> column;
   for (const auto& name : calibrationChannels()) {
@@ -274,9 +257,8 @@ void scoreEstimator(EstimatorResult& r, const TruthStream& truth, const ImuStrea
         std::find(r.diagnostic_names.begin(), r.diagnostic_names.end(), name) - r.diagnostic_names.begin()));
   }
   const std::size_t m = r.diagnostic_names.size();
-  const std::size_t n = std::min(r.q_WB.size(), truth.size());
+  const std::size_t n = std::min(samples, t.size());
   std::vector<eval::MagCalibration> estimates(n);
-  std::vector<Eigen::Vector3d> h_B(n), m_B(n);
   for (std::size_t k = 0; k < n; ++k) {
     const double* row = r.diagnostics.data() + k * m;
     for (Eigen::Index i = 0; i < 3; ++i) {
@@ -284,49 +266,48 @@ void scoreEstimator(EstimatorResult& r, const TruthStream& truth, const ImuStrea
       estimates[k].V_uT(i) = row[column[axis]];
       for (Eigen::Index j = 0; j < 3; ++j) estimates[k].W(i, j) = row[column[3 + 3 * axis + static_cast<std::size_t>(j)]];
     }
-    h_B[k] = truth[k].h_B;
-    m_B[k] = imu[k].mag_B;
   }
-  const eval::PaperCountWindow count = eval::paperCountWindow(t, phase, window);
+  const auto mask = eval::scoringMask(t, params.warmup_s);
+  const eval::PaperCountWindow count = eval::paperCountWindow(t, c.phase, window);
   const eval::CalibrationScoring scoring{std::span(mask).first(n), count.start, count.hold_samples,
                                          std::span(r.heading_error_signed_rad).first(n)};
-  r.calibration = eval::scoreCalibration(std::span(t).first(n), estimates, effectiveMagCalibrations(sensor_truth), h_B,
-                                         m_B, r.channel("field_norm_uT"), scoring);
+  r.calibration = eval::scoreCalibration(std::span(t).first(n), estimates, effectiveMagCalibrations(c.sensor),
+                                         std::span(c.h_B_uT).first(n), std::span(c.m_B_uT).first(n),
+                                         r.channel("field_norm_uT"), scoring);
+}
+
+void scoreEstimator(EstimatorResult& r, const TruthStream& truth, const ImuStream& imu,
+                    const sim::SensorTruth& sensor_truth, const eval::EvalParams& params,
+                    const eval::CalibrationWindowParams& window) {
+  const RunColumns c = runColumns(truth, imu, sensor_truth, {true, true, false, false});
+  scoreEstimates(r, truth, c, params);
+  scoreEstimator(r, c, params, window);
+}
+
+void scoreDisturbances(EstimatorResult& r, const RunColumns& c, const std::vector<sim::MagDisturbance>& disturbances,
+                       const eval::EvalParams& params) {
+  if (disturbances.empty()) return;
+  const std::size_t n = std::min(r.heading_error_rad.size(), c.t_s.size());
+  std::vector<eval::TimeWindow> windows;
+  for (const auto& d : disturbances) windows.push_back({sim::window(d).start_s, sim::window(d).end_s});
+  r.disturbances = eval::scoreDisturbances(std::span(c.t_s).first(n), std::span(c.disturbance).first(n), windows,
+                                           std::span(r.heading_error_rad).first(n), r.channel("xi_m"),
+                                           r.channel("mag_calibrated"), params.warmup_s);
 }
 
 void scoreDisturbances(EstimatorResult& r, const TruthStream& truth,
                        const std::vector<sim::MagDisturbance>& disturbances, const eval::EvalParams& params) {
   if (disturbances.empty()) return;
-  const std::size_t n = std::min(r.q_WB.size(), truth.size());
-  std::vector<double> t(n), heading_error_rad(n);
-  std::vector<std::uint8_t> label(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    t[k] = truth[k].t_s;
-    label[k] = truth[k].disturbance;
-    heading_error_rad[k] = eval::attitudeError(r.q_WB[k], truth[k].q_WB).heading_rad;
-  }
-  std::vector<eval::TimeWindow> windows;
-  for (const auto& d : disturbances) windows.push_back({sim::window(d).start_s, sim::window(d).end_s});
-  r.disturbances = eval::scoreDisturbances(t, label, windows, heading_error_rad, r.channel("xi_m"),
-                                           r.channel("mag_calibrated"), params.warmup_s);
+  scoreDisturbances(r, runColumns(truth, {}, {}, {true, false, false, false}), disturbances, params);
 }
 
-EllipsoidBaseline fitEllipsoidBaseline(const TruthStream& truth, const ImuStream& imu,
-                                       const sim::SensorTruth& sensor_truth, const eval::EvalParams& params,
+EllipsoidBaseline fitEllipsoidBaseline(const RunColumns& c, const eval::EvalParams& params,
                                        const eval::CalibrationWindowParams& window_params) {
-  const std::size_t n = std::min(truth.size(), imu.size());
-  std::vector<double> t(n);
-  std::vector<Phase> phase(n);
-  std::vector<Eigen::Vector3d> h_B(n), m_B(n), window;
-  for (std::size_t k = 0; k < n; ++k) {
-    t[k] = truth[k].t_s;
-    phase[k] = truth[k].phase;
-    h_B[k] = truth[k].h_B;
-    m_B[k] = imu[k].mag_B;
-  }
-  const std::vector<std::uint8_t> in_window = eval::calibrationWindowMask(t, phase, window_params);
-  for (std::size_t k = 0; k < n; ++k) {
-    if (in_window[k]) window.push_back(m_B[k]);
+  const std::vector<double>& t = c.t_s;
+  const std::vector<std::uint8_t> in_window = eval::calibrationWindowMask(t, c.phase, window_params);
+  std::vector<Eigen::Vector3d> window;
+  for (std::size_t k = 0; k < in_window.size(); ++k) {
+    if (in_window[k]) window.push_back(c.m_B_uT[k]);
   }
   EllipsoidBaseline e;
   e.points = window.size();
@@ -336,9 +317,16 @@ EllipsoidBaseline fitEllipsoidBaseline(const TruthStream& truth, const ImuStream
   const auto mask = eval::scoringMask(t, params.warmup_s);
   eval::CalibrationScoring scoring;
   scoring.mask = mask;
-  e.calibration = eval::scoreCalibration(t, std::span(&estimate, 1), effectiveMagCalibrations(sensor_truth), h_B, m_B,
-                                         {}, scoring);
+  e.calibration = eval::scoreCalibration(t, std::span(&estimate, 1), effectiveMagCalibrations(c.sensor), c.h_B_uT,
+                                         c.m_B_uT, {}, scoring);
   return e;
+}
+
+EllipsoidBaseline fitEllipsoidBaseline(const TruthStream& truth, const ImuStream& imu,
+                                       const sim::SensorTruth& sensor_truth, const eval::EvalParams& params,
+                                       const eval::CalibrationWindowParams& window_params) {
+  return fitEllipsoidBaseline(runColumns(truth, imu, sensor_truth, {false, true, false, false}), params,
+                              window_params);
 }
 
 EstimatorPlan withFixedCalibration(std::vector<EstimatorSpec> specs, const EllipsoidFitResult& fit) {
@@ -400,12 +388,15 @@ std::vector<EstimatorResult> runEstimators(const Scenario& scenario, const Measu
   const std::vector<EstimatorSpec> specs = withFixedCalibration(scenario.estimators, fit).run;
   const double nominal_dt_s = 1.0 / scenario.simulation.sample_rate_hz;
   const auto keep = [&output](const std::string& name) { return keptInMemory(name, output.plots); };
+  const RunColumns columns =
+      runColumns(m.truth, m.imu, m.sensor_truth, {!scenario.disturbances.empty(), true, false, false});
   std::vector<EstimatorResult> results(specs.size());
   parallelFor(specs.size(), threads, [&](std::size_t i) {
     const fs::path csv = output.csv_dir.empty() ? fs::path() : output.csv_dir / ("est_" + specs[i].name + ".csv");
     results[i] = stepEstimator(specs[i], m.imu, stampSteps(m.imu, nominal_dt_s), keep, csv, progress);
-    scoreEstimator(results[i], m.truth, m.imu, m.sensor_truth, scenario.evaluation, scenario.calibration_window);
-    scoreDisturbances(results[i], m.truth, scenario.disturbances, scenario.evaluation);
+    scoreEstimates(results[i], m.truth, columns, scenario.evaluation);
+    scoreEstimator(results[i], columns, scenario.evaluation, scenario.calibration_window);
+    scoreDisturbances(results[i], columns, scenario.disturbances, scenario.evaluation);
   });
   return results;
 }
@@ -419,19 +410,20 @@ Estimates estimateAndScore(const Scenario& scenario, const Measurement& m, unsig
   return e;
 }
 
-std::vector<std::string> writeRunFiles(const fs::path& dir, const Scenario& scenario, const Measurement& m,
-                                       const Estimates& e, bool plots_wanted, unsigned threads,
-                                       Progress* progress) {
+namespace {
+
+/// Writes resolved.yaml, metrics.json, summary.md and (plots) the PNGs, after `jobs` (other files),
+/// all on up to `threads` threads; returns the PNG names.
+std::vector<std::string> writeReport(const fs::path& dir, const Scenario& scenario, const RunColumns& columns,
+                                     const RunSize& size, const Estimates& e, bool plots_wanted, unsigned threads,
+                                     Progress* progress, std::vector<std::function<void()>> jobs) {
   std::vector<std::string> plots;
-  std::vector<std::function<void()>> jobs;
-  jobs.emplace_back([&] { writeImuCsv(dir / "imu.csv", m.imu); });
-  jobs.emplace_back([&] { writeTruthCsv(dir / "truth.csv", m.truth, m.sensor_truth); });
   if (plots_wanted) {
     FigureJobs figures(dir, plots, jobs);
-    addRunFigures(scenario, m.truth, m.sensor_truth, e.estimators, e.ellipsoid, figures);
-    addCalibrationFigures(scenario, m.truth, m.imu, e.estimators, e.ellipsoid, figures);
+    addRunFigures(scenario, columns, e.estimators, e.ellipsoid, figures);
+    addCalibrationFigures(scenario, columns, e.estimators, e.ellipsoid, figures);
   }
-  const RunRecord record = runRecord(scenario, m, e, plots);
+  const RunRecord record = runRecord(scenario, size, e, plots);
   jobs.emplace_back([&] { writeText(dir / "resolved.yaml", resolvedYaml(scenario)); });
   jobs.emplace_back([&] { writeText(dir / "metrics.json", metricsJson(record)); });
   jobs.emplace_back([&] { writeText(dir / "summary.md", summaryMarkdown(record)); });
@@ -443,9 +435,221 @@ std::vector<std::string> writeRunFiles(const fs::path& dir, const Scenario& scen
   return plots;
 }
 
+}  // namespace
+
+std::vector<std::string> writeRunFiles(const fs::path& dir, const Scenario& scenario, const Measurement& m,
+                                       const Estimates& e, bool plots_wanted, unsigned threads,
+                                       Progress* progress) {
+  std::vector<std::function<void()>> jobs;
+  jobs.emplace_back([&] {
+    CsvWriter csv(dir / "imu.csv", imuColumns());
+    imuRows(csv, m.imu);
+    csv.close();
+  });
+  jobs.emplace_back([&] {
+    CsvWriter csv = truthCsv(dir / "truth.csv");
+    truthRows(csv, m.truth, m.sensor_truth);
+    csv.close();
+  });
+  const RunColumns columns =
+      runColumns(m.truth, m.imu, m.sensor_truth, {!scenario.disturbances.empty(), true, true, plots_wanted});
+  const RunSize size{m.truth.back().t_s - m.truth.front().t_s, m.samples_simulated, m.samplesDropped()};
+  return writeReport(dir, scenario, columns, size, e, plots_wanted, threads, progress, std::move(jobs));
+}
+
+namespace {
+
+/// Every diagnostic channel of an estimator of spec.
+std::vector<std::string> channelNames(const EstimatorSpec& spec) {
+  std::vector<std::string> names;
+  for (const auto name : makeEstimator(spec)->diagnosticNames()) names.emplace_back(name);
+  return names;
+}
+
+/// False when the calibration window holds no sample of this script for sure (a window of phases
+/// the script never visits): the ellipsoid fit then refuses without reading the magnetometer.
+bool windowCanHoldSamples(const Scenario& scenario) {
+  const eval::CalibrationWindowParams& w = scenario.calibration_window;
+  if (w.window == eval::CalibrationWindowParams::Window::kTimeRange) return true;
+  const std::vector<Phase> listed = w.window == eval::CalibrationWindowParams::Window::kHandheld
+                                        ? std::vector<Phase>{Phase::kHandheld}
+                                        : eval::parsePhaseList(w.phases);
+  for (const sim::TimedSegment& segment : sim::expandTimeline(scenario.motion, scenario.handlingSeed())) {
+    if (std::find(listed.begin(), listed.end(), segment.phase) != listed.end()) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+bool readsMagnetometer(const Scenario& scenario) {
+  return windowCanHoldSamples(scenario) ||
+         std::any_of(scenario.estimators.begin(), scenario.estimators.end(),
+                     [](const EstimatorSpec& spec) { return exposesCalibration(channelNames(spec)); });
+}
+
+bool streamsWithFit(const Scenario& scenario) {
+  return windowCanHoldSamples(scenario) &&
+         std::any_of(scenario.estimators.begin(), scenario.estimators.end(),
+                     [](const EstimatorSpec& spec) { return spec.fixedCalibration() != nullptr; });
+}
+
+namespace {
+
+/// An estimator stepping with the stream, and its scores as it goes.
+struct SteppingEstimator {
+  template <class Keep>
+  SteppingEstimator(const EstimatorSpec& spec, const Keep& keep, const fs::path& csv, const RunColumns& columns,
+                    double t_first_s, double t_last_s, const eval::EvalParams& params, std::size_t samples)
+      : stepper(spec, keep, csv, samples), scorer(columns, t_first_s, t_last_s, params, samples) {}
+  EstimatorStepper stepper;
+  EstimateScorer scorer;
+};
+
+/// What the streamed stages leave behind: the columns, the estimators that stepped with the stream
+/// (those that need no fit, in scenario order) and, for the fitted ones, the stream they read.
+struct StreamedStages {
+  sim::StreamShape shape;
+  sim::SimStats stats;
+  std::optional<RunColumns> columns;
+  std::vector<std::unique_ptr<SteppingEstimator>> stepping;
+  ImuStream kept_imu;
+  std::vector<Eigen::Quaterniond> kept_q_true;
+  std::size_t samples_simulated = 0;
+  double simulate_s = 0.0, measure_s = 0.0, estimate_s = 0.0;
+};
+
+/// The stages chunk by chunk: simulate, measure, write imu.csv and truth.csv, step the estimators
+/// that need no fit (each streaming its est_*.csv) and score them as they go. The *_ellipsoid
+/// estimators read the magnetometer through the fit of the calibration window, known only at the
+/// end: the stream is kept for them.
+StreamedStages streamStages(const Scenario& scenario, const RunOptions& options, const fs::path& dir,
+                            unsigned threads, Clock::time_point run_start) {
+  StreamedStages out;
+  sim::Simulation simulation(scenario.motion, scenario.environment, scenario.simulation, scenario.handlingSeed());
+  out.shape = simulation.shape();
+  const sim::StreamShape& shape = out.shape;
+  if (shape.samples < 2) throw std::runtime_error("the simulation produced fewer than 2 samples");
+  sim::SensorModel sensor(scenario.sensor, scenario.sensorSeed(), shape);
+
+  std::vector<EstimatorSpec> stepping_specs;
+  ColumnNeeds needs{!scenario.disturbances.empty(), readsMagnetometer(scenario), false, options.plots};
+  for (const EstimatorSpec& spec : scenario.estimators) {
+    const std::vector<std::string> names = channelNames(spec);
+    needs.gyro_bias = needs.gyro_bias ||
+                      (options.plots && std::find(names.begin(), names.end(), "gyro_bias_x_radps") != names.end());
+    if (spec.fixedCalibration() == nullptr) stepping_specs.push_back(spec);
+  }
+  const bool keep_stream = streamsWithFit(scenario);  // without a window the fit refuses: they never run
+  if (keep_stream) {
+    out.kept_imu.reserve(shape.samples);
+    out.kept_q_true.reserve(shape.samples);
+  }
+  const auto keep = [&options](const std::string& name) { return keptInMemory(name, options.plots); };
+  const double nominal_dt_s = 1.0 / scenario.simulation.sample_rate_hz;
+
+  const std::unique_ptr<Progress> live = stageProgress(options, run_start, "simulate and estimate", shape.samples);
+  CsvWriter imu_csv(dir / "imu.csv", imuColumns());
+  CsvWriter truth_csv = truthCsv(dir / "truth.csv");
+  TruthStream chunk;
+  sim::MeasuredChunk measured;
+  std::vector<double> dt_s;
+  double previous_t_s = 0.0;
+  for (;;) {
+    auto t0 = Clock::now();
+    if (simulation.next(std::max<std::size_t>(1, options.chunk_samples), chunk) == 0) break;
+    chunk = sim::applyMagDisturbances(std::move(chunk), scenario.disturbances, scenario.environment);
+    out.simulate_s += secondsSince(t0);
+    t0 = Clock::now();
+    sensor.next(chunk, measured);
+    out.samples_simulated += chunk.size();
+    out.measure_s += secondsSince(t0);
+    if (live) live->advance(chunk.size());
+
+    t0 = Clock::now();
+    const ImuStream& imu = measured.imu;
+    const TruthStream& truth = measured.truth;
+    if (imu.empty()) continue;
+    const bool first_chunk = !out.columns;
+    if (first_chunk) {
+      // the Euler figures' time span: from the first kept sample to the last simulated one
+      out.columns.emplace(needs, truth.front().t_s, shape.t_last_s, shape.samples);
+      out.columns->setConstants(sensor.constants());
+      for (const auto& spec : stepping_specs) {
+        out.stepping.push_back(std::make_unique<SteppingEstimator>(spec, keep, dir / ("est_" + spec.name + ".csv"),
+                                                                   *out.columns, truth.front().t_s, shape.t_last_s,
+                                                                   scenario.evaluation, shape.samples));
+      }
+    }
+    out.columns->append(truth, imu, measured.series);
+    if (keep_stream) {
+      out.kept_imu.insert(out.kept_imu.end(), imu.begin(), imu.end());
+      for (const auto& s : truth) out.kept_q_true.push_back(s.q_WB);
+    }
+    dt_s.resize(imu.size());
+    for (std::size_t k = 0; k < imu.size(); ++k) {
+      dt_s[k] = first_chunk && k == 0 ? nominal_dt_s : imu[k].t_s - previous_t_s;  // stampSteps()'s rule
+      previous_t_s = imu[k].t_s;
+    }
+    parallelFor(out.stepping.size() + 2, threads, [&](std::size_t j) {
+      if (j == 0) return imuRows(imu_csv, imu);
+      if (j == 1) return truthRows(truth_csv, truth, measured.series);
+      SteppingEstimator& e = *out.stepping[j - 2];
+      for (std::size_t k = 0; k < imu.size(); ++k) {
+        e.scorer.add(truth[k].t_s, truth[k].phase, truth[k].q_WB, e.stepper.step(imu[k], dt_s[k]));
+      }
+    });
+    out.estimate_s += secondsSince(t0);
+  }
+  imu_csv.close();
+  truth_csv.close();
+  if (!out.columns) throw std::runtime_error("the sensor model dropped every sample");
+  out.columns->finish();
+  out.stats = simulation.stats();
+  return out;
+}
+
+/// Every estimator of plan (scenario order) with its per-sample scores: those that stepped with
+/// the stream, and the fitted ones stepped now over the kept stream.
+std::vector<EstimatorResult> finishEstimators(const Scenario& scenario, const RunOptions& options,
+                                              const fs::path& dir, const EstimatorPlan& plan, StreamedStages& s,
+                                              unsigned threads) {
+  const RunColumns& columns = *s.columns;
+  const auto keep = [&options](const std::string& name) { return keptInMemory(name, options.plots); };
+  const double nominal_dt_s = 1.0 / scenario.simulation.sample_rate_hz;
+  std::vector<EstimatorResult> results(plan.run.size());
+  std::vector<std::size_t> stepped(plan.run.size(), 0);  // index into s.stepping, of those that stepped
+  for (std::size_t i = 0, next = 0; i < plan.run.size(); ++i) {
+    if (plan.run[i].fixedCalibration() == nullptr) stepped[i] = next++;
+  }
+  parallelFor(plan.run.size(), threads, [&](std::size_t i) {
+    const EstimatorSpec& spec = plan.run[i];
+    if (spec.fixedCalibration() == nullptr) {
+      SteppingEstimator& e = *s.stepping[stepped[i]];
+      results[i] = e.stepper.finish();
+      e.scorer.finishInto(results[i]);
+      return;
+    }
+    const ImuStream& imu = s.kept_imu;
+    EstimatorStepper stepper(spec, keep, dir / ("est_" + spec.name + ".csv"), imu.size());
+    EstimateScorer scorer(columns, columns.t_s.front(), s.shape.t_last_s, scenario.evaluation, imu.size());
+    for (std::size_t k = 0; k < imu.size(); ++k) {
+      const double dt = k == 0 ? nominal_dt_s : imu[k].t_s - imu[k - 1].t_s;  // stampSteps()'s rule
+      scorer.add(columns.t_s[k], columns.phase[k], s.kept_q_true[k], stepper.step(imu[k], dt));
+    }
+    results[i] = stepper.finish();
+    scorer.finishInto(results[i]);
+  });
+  s.stepping.clear();
+  s.kept_imu = {};
+  s.kept_q_true = {};
+  return results;
+}
+
+}  // namespace
+
 RunResult runScenario(const Scenario& scenario, const RunOptions& options, std::ostream& progress) {
   const auto run_start = Clock::now();
-  std::vector<Stage> stages;
   const unsigned threads = options.threads > 0 ? options.threads : hardwareThreads();
 
   // the checks and the folder first: a run that cannot succeed fails before anything is simulated
@@ -454,35 +658,20 @@ RunResult runScenario(const Scenario& scenario, const RunOptions& options, std::
   progress << "imubench run: " << scenario.name << ", seed " << scenario.seed << " -> " << folder.target().string()
            << "\n";
 
+  StreamedStages streamed = streamStages(scenario, options, folder.dir(), threads, run_start);
+  const RunColumns& columns = *streamed.columns;
+  const std::size_t samples_kept = columns.t_s.size();
+  std::vector<Stage> stages{{"simulate", streamed.simulate_s}, {"measure", streamed.measure_s}};
+  progress << "  simulate: " << fixed(streamed.shape.t_last_s, 1) << " s of motion, " << streamed.shape.samples
+           << " samples, " << streamed.stats.physics_steps << " physics steps in " << fixed(streamed.simulate_s, 2)
+           << " s\n";
+  const std::size_t dropped = streamed.samples_simulated - samples_kept;
+  progress << "  measure: " << fixed(streamed.measure_s, 2) << " s"
+           << (dropped > 0 ? ", " + std::to_string(dropped) + " samples dropped" : "") << "\n";
+
   auto t0 = Clock::now();
-  std::unique_ptr<Progress> live = stageProgress(options, run_start, "simulate", 0);
-  sim::SampleProgress on_sample;
-  if (live) {
-    on_sample = [&live](std::size_t done, std::size_t total) {
-      if (done == 1) live->setTotal(total);
-      live->advance();
-    };
-  }
-  Handling handling = simulateHandling(scenario, on_sample);
-  TruthStream truth = truthOnHandling(std::move(handling), scenario);  // the handling's truth is not kept
-  stages.push_back({"simulate", secondsSince(t0)});
-  live.reset();  // erases the line before the stage's own
-  progress << "  simulate: " << fixed(truth.back().t_s, 1) << " s of motion, " << truth.size() << " samples, "
-           << handling.stats.physics_steps << " physics steps in " << fixed(stages.back().wall_s, 2) << " s\n";
-
-  t0 = Clock::now();
-  const Measurement measurement = measureSensor(scenario, std::move(truth));
-  stages.push_back({"measure", secondsSince(t0)});
-  progress << "  measure: " << fixed(stages.back().wall_s, 2) << " s"
-           << (measurement.samplesDropped() > 0 ? ", " + std::to_string(measurement.samplesDropped()) + " samples dropped"
-                                                : "")
-           << "\n";
-
-  // the fit first: the *_ellipsoid estimators read the magnetometer through it
-  t0 = Clock::now();
   Estimates estimates;
-  estimates.ellipsoid = fitEllipsoidBaseline(measurement.truth, measurement.imu, measurement.sensor_truth,
-                                             scenario.evaluation, scenario.calibration_window);
+  estimates.ellipsoid = fitEllipsoidBaseline(columns, scenario.evaluation, scenario.calibration_window);
   stages.push_back({"ellipsoid_fit", secondsSince(t0)});
   const EllipsoidBaseline& ellipsoid = estimates.ellipsoid;
   progress << "  ellipsoid fit on " << ellipsoid.points << " samples ("
@@ -492,22 +681,25 @@ RunResult runScenario(const Scenario& scenario, const RunOptions& options, std::
            << " in " << fixed(stages.back().wall_s, 3) << " s\n";
 
   t0 = Clock::now();
-  estimates.disabled = withFixedCalibration(scenario.estimators, ellipsoid.fit).disabled;
+  EstimatorPlan plan = withFixedCalibration(scenario.estimators, ellipsoid.fit);
+  estimates.disabled = std::move(plan.disabled);
   for (const auto& d : estimates.disabled) progress << "  warning: " << d.spec.name << " does not run: " << d.reason << "\n";
-  live = stageProgress(options, run_start, "estimators", scenario.estimators.size() * measurement.imu.size());
-  estimates.estimators =
-      runEstimators(scenario, measurement, ellipsoid.fit, threads, live.get(), {folder.dir(), options.plots});
-  stages.push_back({"estimate_and_score", secondsSince(t0)});
-  live.reset();
+  estimates.estimators = finishEstimators(scenario, options, folder.dir(), plan, streamed, threads);
+  parallelFor(estimates.estimators.size(), threads, [&](std::size_t i) {
+    scoreEstimator(estimates.estimators[i], columns, scenario.evaluation, scenario.calibration_window);
+    scoreDisturbances(estimates.estimators[i], columns, scenario.disturbances, scenario.evaluation);
+  });
+  stages.push_back({"estimate_and_score", streamed.estimate_s + secondsSince(t0)});
   progress << "  estimators: " << estimates.estimators.size() << " on "
            << std::min<std::size_t>(threads, estimates.estimators.size()) << " threads in "
            << fixed(stages.back().wall_s, 2) << " s\n";
 
-  // files and figures: independent jobs, each writing its own file
+  // the report: independent jobs, each writing its own file
   t0 = Clock::now();
-  live = stageProgress(options, run_start, options.plots ? "files and plots" : "files", 0);
+  std::unique_ptr<Progress> live = stageProgress(options, run_start, options.plots ? "files and plots" : "files", 0);
+  const RunSize size{columns.t_s.back() - columns.t_s.front(), streamed.samples_simulated, dropped};
   const std::vector<std::string> plots =
-      writeRunFiles(folder.dir(), scenario, measurement, estimates, options.plots, threads, live.get());
+      writeReport(folder.dir(), scenario, columns, size, estimates, options.plots, threads, live.get(), {});
   stages.push_back({"write_files", secondsSince(t0)});
   live.reset();
   progress << "  files" << (options.plots ? " and plots" : "") << ": " << fixed(stages.back().wall_s, 2) << " s\n";
@@ -516,7 +708,7 @@ RunResult runScenario(const Scenario& scenario, const RunOptions& options, std::
   JsonWriter timing;
   timing.beginObject();
   timing.key("threads").integer(threads);
-  timing.key("physics_steps").integer(handling.stats.physics_steps);
+  timing.key("physics_steps").integer(streamed.stats.physics_steps);
   timing.key("stages_wall_s").beginObject();
   for (const auto& stage : stages) timing.key(stage.name).number(stage.wall_s);
   timing.endObject();

@@ -42,9 +42,7 @@ eval::Figure signedHeadingErrorFigure(const std::vector<EstimatorResult>& result
   figure.x_label = "time (s)";
   figure.panels = {eval::Panel{"", "heading error (deg)", {}, std::nullopt, std::nullopt, 1.0}};
   for (const auto& r : results) {
-    std::vector<double> y_deg(r.heading_error_signed_rad.size());
-    for (std::size_t k = 0; k < y_deg.size(); ++k) y_deg[k] = r.heading_error_signed_rad[k] * kRadToDeg;
-    figure.panels[0].series.push_back(lineSeries(r.spec.name, t, std::move(y_deg)));
+    figure.panels[0].series.push_back(lineSeries(r.spec.name, t, r.heading_error_signed_rad, kRadToDeg));
   }
   return figure;
 }
@@ -52,8 +50,9 @@ eval::Figure signedHeadingErrorFigure(const std::vector<EstimatorResult>& result
 /// Heading error of every estimator (log axis, 0.01 to 200 deg: a drifting six-axis filter and a
 /// 0.1 deg error both show), the disturbance windows as bars at height i + 1, and xi_m with its
 /// 0.5 threshold.
-eval::Figure disturbanceFigure(const std::vector<EstimatorResult>& results, const TruthStream& truth,
-                               const std::vector<double>& t, const std::vector<sim::MagDisturbance>& disturbances) {
+eval::Figure disturbanceFigure(const std::vector<EstimatorResult>& results, const RunColumns& columns,
+                               const std::vector<sim::MagDisturbance>& disturbances) {
+  const std::vector<double>& t = columns.t_s;
   eval::Figure figure;
   figure.title = "Heading error under magnetic disturbance";
   figure.x_label = "time (s)";
@@ -63,21 +62,15 @@ eval::Figure disturbanceFigure(const std::vector<EstimatorResult>& results, cons
   heading.y_min = 0.01;
   heading.y_max = 200.0;
   heading.y_log = true;
-  for (const auto& r : results) {
-    std::vector<double> y(std::min(r.q_WB.size(), truth.size()));
-    for (std::size_t k = 0; k < y.size(); ++k) {
-      y[k] = eval::attitudeError(r.q_WB[k], truth[k].q_WB).heading_rad * kRadToDeg;
-    }
-    heading.series.push_back(lineSeries(r.spec.name, t, std::move(y)));
-  }
+  for (const auto& r : results) heading.series.push_back(lineSeries(r.spec.name, t, r.heading_error_rad, kRadToDeg));
   eval::Panel windows;
   windows.y_label = "window (#)";
   windows.y_min = 0.0;
   windows.y_max = static_cast<double>(disturbances.size()) + 1.0;
   for (std::size_t i = 0; i < disturbances.size(); ++i) {
-    std::vector<double> y(truth.size(), std::nan(""));
+    std::vector<double> y(columns.disturbance.size(), std::nan(""));
     for (std::size_t k = 0; k < y.size(); ++k) {
-      if ((truth[k].disturbance >> i) & 1u) y[k] = static_cast<double>(i + 1);
+      if ((columns.disturbance[k] >> i) & 1u) y[k] = static_cast<double>(i + 1);
     }
     eval::Series bar = lineSeries(std::to_string(i + 1) + ": " + sim::typeName(disturbances[i]), t, std::move(y));
     bar.line_width_px = 6;
@@ -99,15 +92,11 @@ eval::Figure disturbanceFigure(const std::vector<EstimatorResult>& results, cons
 
 }  // namespace
 
-void addRunFigures(const Scenario& scenario, const TruthStream& truth, const sim::SensorTruth& sensor_truth,
-                   const std::vector<EstimatorResult>& results, const EllipsoidBaseline& ellipsoid,
-                   FigureJobs& figures) {
+void addRunFigures(const Scenario& scenario, const RunColumns& columns, const std::vector<EstimatorResult>& results,
+                   const EllipsoidBaseline& ellipsoid, FigureJobs& figures) {
+  const std::vector<double>& t = columns.t_s;
   // shared by the Euler jobs, so 8 estimators do not copy the truth 8 times
-  const auto t = std::make_shared<const std::vector<double>>(sampleTimes(truth));
-  std::vector<Eigen::Quaterniond> q_true(truth.size());
-  for (std::size_t k = 0; k < truth.size(); ++k) q_true[k] = truth[k].q_WB;
-  const auto truth_euler = std::make_shared<const std::array<eval::Series, 3>>(eval::eulerSeries(*t, q_true));
-  q_true = {};
+  const auto truth_euler = std::make_shared<const std::array<eval::Series, 3>>(columns.truth_euler_deg);
 
   std::vector<std::string> names;
   std::vector<eval::StopDeviation> deviations;
@@ -119,16 +108,19 @@ void addRunFigures(const Scenario& scenario, const TruthStream& truth, const sim
     return eval::plotHeadingDeviation(path, names, deviations, error);
   });
   for (const auto& r : results) {
-    figures.add("euler_" + r.spec.name + ".png", [t, truth_euler, &r](const std::string& path, std::string* error) {
-      return eval::plotEuler(path, *truth_euler, *t, r.q_WB, r.spec.name, error);
+    // a streamed run reduced the estimate's angles as it stepped; a result held whole reduces them here
+    std::array<eval::Series, 3> euler = r.q_WB.empty() ? r.euler_deg : eval::eulerSeries(t, r.q_WB);
+    figures.add("euler_" + r.spec.name + ".png", [truth_euler, euler = std::move(euler), name = r.spec.name](
+                                                       const std::string& path, std::string* error) {
+      return eval::plotEuler(path, *truth_euler, euler, name, error);
     });
   }
-  figures.add("heading_error.png", signedHeadingErrorFigure(results, *t));
+  figures.add("heading_error.png", signedHeadingErrorFigure(results, t));
 
-  std::vector<eval::Series> field = channelSeries(results, *t, "field_norm_uT", "|h^|");
+  std::vector<eval::Series> field = channelSeries(results, t, "field_norm_uT", "|h^|");
   if (!field.empty()) {
     field.push_back(
-        lineSeries("Earth field M", *t, std::vector<double>(t->size(), scenario.environment.field_magnitude_uT)));
+        lineSeries("Earth field M", t, std::vector<double>(t.size(), scenario.environment.field_magnitude_uT)));
     figures.add("field_norm.png", [field](const std::string& path, std::string* error) {
       return eval::plotSeries(path, "Calibrated field norm |h^| of the EKF", "time (s)", "|h^| (uT)", field, error);
     });
@@ -139,11 +131,11 @@ void addRunFigures(const Scenario& scenario, const TruthStream& truth, const sim
   direction.x_label = "time (s)";
   direction.panels = {eval::Panel{"", "direction error (deg)", {}, std::nullopt, std::nullopt, 1.0, true}};
   for (const auto& r : results) {
-    if (r.calibration) direction.panels[0].series.push_back(lineSeries(r.spec.name, *t, r.calibration->direction_error_deg));
+    if (r.calibration) direction.panels[0].series.push_back(lineSeries(r.spec.name, t, r.calibration->direction_error_deg));
   }
   if (ellipsoid.calibration) {
     direction.panels[0].series.push_back(lineSeries(
-        "ellipsoid fit (" + eval::calibrationWindowText(scenario.calibration_window) + ")", *t,
+        "ellipsoid fit (" + eval::calibrationWindowText(scenario.calibration_window) + ")", t,
         ellipsoid.calibration->direction_error_deg));
   }
   if (!direction.panels[0].series.empty()) figures.add("field_direction_error.png", std::move(direction));
@@ -152,15 +144,15 @@ void addRunFigures(const Scenario& scenario, const TruthStream& truth, const sim
   eval::Figure trust;
   trust.title = "Trust functions of the accelerometer (eq. 9) and magnetometer (eq. 11)";
   trust.x_label = "time (s)";
-  trust.panels = {eval::Panel{"", "xi_a (-)", channelSeries(results, *t, "xi_a", "xi_a"), 0.0, 1.05},
-                  eval::Panel{"", "xi_m (-)", channelSeries(results, *t, "xi_m", "xi_m"), 0.0, 1.05}};
+  trust.panels = {eval::Panel{"", "xi_a (-)", channelSeries(results, t, "xi_a", "xi_a"), 0.0, 1.05},
+                  eval::Panel{"", "xi_m (-)", channelSeries(results, t, "xi_m", "xi_m"), 0.0, 1.05}};
   if (!trust.panels[0].series.empty()) figures.add("trust.png", std::move(trust));
 
-  eval::Figure gyro_bias = gyroBiasFigure(results, *t, sensor_truth.gyro_bias_B);
+  eval::Figure gyro_bias = gyroBiasFigure(results, t, columns.sensor.gyro_bias_B);
   if (!gyro_bias.panels.empty()) figures.add("gyro_bias.png", std::move(gyro_bias));
 
   if (!scenario.disturbances.empty()) {
-    figures.add("disturbance.png", disturbanceFigure(results, truth, *t, scenario.disturbances));
+    figures.add("disturbance.png", disturbanceFigure(results, columns, scenario.disturbances));
   }
 }
 

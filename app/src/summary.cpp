@@ -160,16 +160,21 @@ std::string sphericityRow(const std::string& name, const eval::Sphericity& s) {
 
 }  // namespace
 
-RunRecord runRecord(const Scenario& scenario, const Measurement& m, const Estimates& e, std::vector<std::string> plots) {
+RunRecord runRecord(const Scenario& scenario, const RunSize& size, const Estimates& e, std::vector<std::string> plots) {
   return {scenario,
-          m.truth.back().t_s - m.truth.front().t_s,
+          size.duration_s,
           sim::totalTurns(scenario.motion, scenario.handlingSeed()),
-          m.samples_simulated,
-          m.samplesDropped(),
+          size.samples_simulated,
+          size.samples_dropped,
           e.estimators,
           e.disabled,
           std::move(plots),
           e.ellipsoid};
+}
+
+RunRecord runRecord(const Scenario& scenario, const Measurement& m, const Estimates& e, std::vector<std::string> plots) {
+  return runRecord(scenario, RunSize{m.truth.back().t_s - m.truth.front().t_s, m.samples_simulated, m.samplesDropped()},
+                   e, std::move(plots));
 }
 
 std::string metricsJson(const RunRecord& run, JsonWriter::Numbers* numbers) {

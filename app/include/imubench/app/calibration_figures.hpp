@@ -13,10 +13,12 @@
 
 #include "imubench/app/figure_jobs.hpp"
 #include "imubench/app/run.hpp"
+#include "imubench/app/run_columns.hpp"
 
 namespace imubench::app {
 
-void addCalibrationFigures(const Scenario& scenario, const TruthStream& truth, const ImuStream& imu,
+/// columns: with needs.mag (the readings) whenever a result has a calibration score or the fit succeeded.
+void addCalibrationFigures(const Scenario& scenario, const RunColumns& columns,
                            const std::vector<EstimatorResult>& results, const EllipsoidBaseline& ellipsoid,
                            FigureJobs& figures);
 

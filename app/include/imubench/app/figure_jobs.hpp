@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -35,7 +36,7 @@ class FigureJobs {
 };
 
 /// A line series named name through (x, y), reduced by eval::decimateForPlot() (x ascending).
-eval::Series lineSeries(std::string name, std::vector<double> x, std::vector<double> y);
+eval::Series lineSeries(std::string name, std::span<const double> x, std::span<const double> y, double y_scale = 1.0);
 
 /// One series of a diagnostic channel for every estimator that has it, named "<estimator> <label>".
 std::vector<eval::Series> channelSeries(const std::vector<EstimatorResult>& results, const std::vector<double>& t,
@@ -44,8 +45,5 @@ std::vector<eval::Series> channelSeries(const std::vector<EstimatorResult>& resu
 /// The diagnostic channels the figures of a run read (run_figures, calibration_figures): a run keeps
 /// them in memory only when it draws.
 const std::vector<std::string>& figureChannels();
-
-/// The sample times of a truth stream (s).
-std::vector<double> sampleTimes(const TruthStream& truth);
 
 }  // namespace imubench::app

@@ -1,19 +1,23 @@
 #pragma once
-// The run pipeline, in stages that hold their results in memory:
+// The run pipeline, in stages:
 //   truth source     simulateHandling(): MuJoCo truth of the handling; truthOnHandling(): the
 //                    scenario's labelled disturbances on it
 //   device/sensor    measureSensor(): the sensor model, its truth, the kept samples
 //   estimators       estimateAndScore(): the ellipsoid fit, every estimator, scored against truth;
 //                    each streams its est_<name>.csv as it steps and keeps only what is scored
 //   writers          writeRunFiles(): imu.csv, truth.csv, metrics.json, summary.md, resolved.yaml, PNGs
-// runScenario() chains them into an atomically committed run folder. Batches (sweeps, Monte
-// Carlo) call the stages themselves, so a handling simulated once serves many devices and noises.
+// Batches (sweeps, Monte Carlo) call the stages themselves, each holding its results whole, so
+// that a handling simulated once serves many devices and noises. runScenario() runs the same
+// stages chunk by chunk instead (sim::Simulation, sim::SensorModel, the estimators stepping with
+// the stream and scored as they go, run_columns.hpp), so that its memory holds a chunk and a few
+// compact columns, not the run: the same files, byte for byte (tests/regression/streamed_run_test).
 //
 // Determinism: the files depend only on the scenario and the seed. Estimators run in parallel
 // threads but share no mutable state, each writes its own result slot, and the files are
 // written in a fixed order of content; wall times go to timing.json and stdout only.
 
 #include <Eigen/Geometry>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -31,6 +35,7 @@
 #include "imubench/eval/calibration_window.hpp"
 #include "imubench/eval/disturbance_metrics.hpp"
 #include "imubench/eval/phase_split.hpp"
+#include "imubench/eval/plot.hpp"
 #include "imubench/eval/stop_deviation.hpp"
 #include "imubench/magfit/ellipsoid_fit.hpp"
 #include "imubench/sim/sensor_model.hpp"
@@ -47,6 +52,8 @@ struct RunOptions {
   /// way, its count and ETA; erased when the stage ends. nullptr (a pipe, a log): none.
   std::ostream* live_progress = nullptr;
   bool allow_large = false;       ///< run what the preflight check finds large (preflight.hpp)
+  /// Samples the stages carry at a time (the files do not depend on it; the memory of the chunks does).
+  std::size_t chunk_samples = 8192;
 };
 
 /// How long a run stays without a live progress line: shorter runs print only their summary.
@@ -57,12 +64,16 @@ class Progress;
 /// One estimator's output over the run and its scores.
 struct EstimatorResult {
   EstimatorSpec spec;
-  std::vector<Eigen::Quaterniond> q_WB;        ///< estimate after each sample
+  std::vector<Eigen::Quaterniond> q_WB;        ///< estimate after each sample (empty in a streamed run: scored as it stepped)
   /// The channels held in memory: every one of the estimator's diagnosticNames() (runEstimator),
   /// or in a run only those its scores and figures read (runEstimators; its est_*.csv has them all)
   std::vector<std::string> diagnostic_names;
   std::vector<double> diagnostics;             ///< row-major: sample k, channel j at k * names + j
   std::vector<double> heading_error_signed_rad;  ///< yaw of the error quaternion per sample
+  /// Unsigned heading error per sample (AttitudeError::heading_rad), in runs with disturbances only.
+  std::vector<double> heading_error_rad;
+  /// ZYX Euler angles of the estimate (deg), reduced for the figure (eval::EulerReducer): runs with plots.
+  std::array<eval::Series, 3> euler_deg;
   /// NaN, zero or non-unit quaternions among q_WB (eval::isValidEstimate()); with any, every
   /// attitude figure is NaN (null in metrics.json) and the result is flagged
   eval::InvalidEstimates invalid;
@@ -211,6 +222,14 @@ struct EstimateOutput {
 /// True if a run keeps a diagnostic channel of its estimators in memory: its scores read it (the
 /// calibration channels, field_norm_uT, xi_m, mag_calibrated), or plots and a figure does.
 bool keptInMemory(const std::string& channel, bool plots);
+
+/// True if a run holds the magnetometer readings and the true field whole (run_columns.hpp,
+/// ColumnNeeds::mag): an estimator exposes V^ and W^, or the calibration window can hold a sample
+/// (a window of phases the script never visits cannot, and the fit then refuses).
+bool readsMagnetometer(const Scenario& scenario);
+/// True if a run keeps its whole stream for the *_ellipsoid estimators, which step after it through
+/// the fit of the calibration window (only when that window can hold a sample).
+bool streamsWithFit(const Scenario& scenario);
 
 /// Every estimator of the scenario that can run on the measurement, scored; the *_ellipsoid ones
 /// read the magnetometer through fit and are left out if it refused (withFixedCalibration). Up to

@@ -15,11 +15,13 @@
 
 #include "imubench/app/figure_jobs.hpp"
 #include "imubench/app/run.hpp"
+#include "imubench/app/run_columns.hpp"
 
 namespace imubench::app {
 
-void addRunFigures(const Scenario& scenario, const TruthStream& truth, const sim::SensorTruth& sensor_truth,
-                   const std::vector<EstimatorResult>& results, const EllipsoidBaseline& ellipsoid,
-                   FigureJobs& figures);
+/// columns: with needs.euler (the truth's Euler angles), .gyro_bias (if an estimator estimates it)
+/// and .disturbance (if the scenario has disturbances); each result's euler_deg reduced, or its q_WB.
+void addRunFigures(const Scenario& scenario, const RunColumns& columns, const std::vector<EstimatorResult>& results,
+                   const EllipsoidBaseline& ellipsoid, FigureJobs& figures);
 
 }  // namespace imubench::app

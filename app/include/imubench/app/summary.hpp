@@ -24,7 +24,17 @@ struct RunRecord {
   const EllipsoidBaseline& ellipsoid;           ///< the ellipsoid-fit baseline on the hand-held window
 };
 
-/// The record of a run from its stages (plots: the PNG file names written).
+/// How long and big a run was, from its stream.
+struct RunSize {
+  double duration_s = 0.0;            ///< last minus first kept sample (s)
+  std::size_t samples_simulated = 0;  ///< truth samples at the sample rate
+  std::size_t samples_dropped = 0;    ///< of those, absent from the sensor stream
+};
+
+/// The record of a run (plots: the PNG file names written).
+RunRecord runRecord(const Scenario& scenario, const RunSize& size, const Estimates& estimates,
+                    std::vector<std::string> plots);
+/// The same from a measurement held whole.
 RunRecord runRecord(const Scenario& scenario, const Measurement& measurement, const Estimates& estimates,
                     std::vector<std::string> plots);
 
