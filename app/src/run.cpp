@@ -1,6 +1,7 @@
 #include "imubench/app/run.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <chrono>
 #include <cstdio>
@@ -250,23 +251,15 @@ void scoreEstimator(EstimatorResult& r, const RunColumns& c, const eval::EvalPar
 
   const std::size_t samples = r.heading_error_signed_rad.size();
   if (samples == 0 || !exposesCalibration(r.diagnostic_names)) return;
-  // V^ then W^ row-major, read from the rows in place (not copied out channel by channel first)
-  std::vector<std::size_t> column;
-  for (const auto& name : calibrationChannels()) {
-    column.push_back(static_cast<std::size_t>(
-        std::find(r.diagnostic_names.begin(), r.diagnostic_names.end(), name) - r.diagnostic_names.begin()));
+  // V^ then W^ row-major, read from the rows in place (not copied out, 96 bytes a sample)
+  std::array<std::size_t, 12> column{};
+  for (std::size_t i = 0; i < column.size(); ++i) {
+    const auto& names = r.diagnostic_names;
+    column[i] = static_cast<std::size_t>(std::find(names.begin(), names.end(), calibrationChannels()[i]) - names.begin());
   }
   const std::size_t m = r.diagnostic_names.size();
   const std::size_t n = std::min(samples, t.size());
-  std::vector<eval::MagCalibration> estimates(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    const double* row = r.diagnostics.data() + k * m;
-    for (Eigen::Index i = 0; i < 3; ++i) {
-      const auto axis = static_cast<std::size_t>(i);
-      estimates[k].V_uT(i) = row[column[axis]];
-      for (Eigen::Index j = 0; j < 3; ++j) estimates[k].W(i, j) = row[column[3 + 3 * axis + static_cast<std::size_t>(j)]];
-    }
-  }
+  const eval::CalibrationRows estimates(std::span(r.diagnostics).first(n * m), m, column);
   const auto mask = eval::scoringMask(t, params.warmup_s);
   const eval::PaperCountWindow count = eval::paperCountWindow(t, c.phase, window);
   const eval::CalibrationScoring scoring{std::span(mask).first(n), count.start, count.hold_samples,

@@ -53,6 +53,21 @@ Sphericity sphericityOfNorms(const std::vector<double>& norms) {
 
 }  // namespace
 
+CalibrationRows::CalibrationRows(std::span<const double> rows, std::size_t row_size,
+                                 const std::array<std::size_t, 12>& columns)
+    : rows_(rows), row_size_(row_size), size_(row_size == 0 ? 0 : rows.size() / row_size), columns_(columns) {}
+
+MagCalibration CalibrationRows::operator[](std::size_t k) const {
+  const double* row = rows_.data() + k * row_size_;
+  MagCalibration c;
+  for (Eigen::Index i = 0; i < 3; ++i) {
+    const auto axis = static_cast<std::size_t>(i);
+    c.V_uT(i) = row[columns_[axis]];
+    for (Eigen::Index j = 0; j < 3; ++j) c.W(i, j) = row[columns_[3 + 3 * axis + static_cast<std::size_t>(j)]];
+  }
+  return c;
+}
+
 double fieldDirectionErrorRad(const MagCalibration& estimate, const MagCalibration& truth, const Eigen::Vector3d& h_B) {
   const Eigen::Vector3d m_uT = truth.W * h_B + truth.V_uT;
   const auto lu = estimate.W.partialPivLu();
@@ -60,13 +75,12 @@ double fieldDirectionErrorRad(const MagCalibration& estimate, const MagCalibrati
   return angleRad(lu.solve(m_uT - estimate.V_uT), h_B);
 }
 
-std::vector<double> fieldDirectionErrorsDeg(std::span<const MagCalibration> estimates, const MagCalibration& truth,
-                                            std::span<const Eigen::Vector3d> h_B) {
-  return fieldDirectionErrorsDeg(estimates, std::span(&truth, 1), h_B);
-}
+namespace {
 
-std::vector<double> fieldDirectionErrorsDeg(std::span<const MagCalibration> estimates,
-                                            std::span<const MagCalibration> truth, std::span<const Eigen::Vector3d> h_B) {
+/// fieldDirectionErrorsDeg() of estimates held as MagCalibrations or read from rows.
+template <class Estimates>
+std::vector<double> directionErrorsDeg(const Estimates& estimates, std::span<const MagCalibration> truth,
+                                       std::span<const Eigen::Vector3d> h_B) {
   std::size_t n = h_B.size();
   if (estimates.size() != 1) n = std::min(n, estimates.size());
   if (truth.size() != 1) n = std::min(n, truth.size());
@@ -77,6 +91,23 @@ std::vector<double> fieldDirectionErrorsDeg(std::span<const MagCalibration> esti
     error_deg[k] = fieldDirectionErrorRad(e, w, h_B[k]) * kRadToDeg;
   }
   return error_deg;
+}
+
+}  // namespace
+
+std::vector<double> fieldDirectionErrorsDeg(std::span<const MagCalibration> estimates, const MagCalibration& truth,
+                                            std::span<const Eigen::Vector3d> h_B) {
+  return fieldDirectionErrorsDeg(estimates, std::span(&truth, 1), h_B);
+}
+
+std::vector<double> fieldDirectionErrorsDeg(std::span<const MagCalibration> estimates,
+                                            std::span<const MagCalibration> truth, std::span<const Eigen::Vector3d> h_B) {
+  return directionErrorsDeg(estimates, truth, h_B);
+}
+
+std::vector<double> fieldDirectionErrorsDeg(const CalibrationRows& estimates, std::span<const MagCalibration> truth,
+                                            std::span<const Eigen::Vector3d> h_B) {
+  return directionErrorsDeg(estimates, truth, h_B);
 }
 
 double rmsOverMask(std::span<const double> values, std::span<const std::uint8_t> mask) {
@@ -196,16 +227,20 @@ HardIronStep hardIronStepRecovery(std::span<const double> t_s, std::span<const M
   return step;
 }
 
-CalibrationScore scoreCalibration(std::span<const double> t_s, std::span<const MagCalibration> estimates,
-                                  std::span<const MagCalibration> truth, std::span<const Eigen::Vector3d> h_B,
-                                  std::span<const Eigen::Vector3d> m_uT, std::span<const double> field_norm_uT,
-                                  const CalibrationScoring& scoring) {
+namespace {
+
+/// scoreCalibration() of estimates held as MagCalibrations or read from rows.
+template <class Estimates>
+CalibrationScore scoreCalibrationOf(std::span<const double> t_s, const Estimates& estimates,
+                                    std::span<const MagCalibration> truth, std::span<const Eigen::Vector3d> h_B,
+                                    std::span<const Eigen::Vector3d> m_uT, std::span<const double> field_norm_uT,
+                                    const CalibrationScoring& scoring) {
   CalibrationScore s;
   if (estimates.empty() || truth.empty()) return s;
-  const MagCalibration& final_estimate = estimates.back();
+  const MagCalibration final_estimate = estimates.back();
   const MagCalibration& final_truth = truth.back();
   const auto mask = scoring.mask;
-  s.direction_error_deg = fieldDirectionErrorsDeg(estimates, truth, h_B);
+  s.direction_error_deg = directionErrorsDeg(estimates, truth, h_B);
   s.direction_error_rmse_deg = rmsOverMask(s.direction_error_deg, mask);
   s.hard_iron_error_uT = hardIronErrorUt(final_estimate.V_uT, final_truth.V_uT);
   s.soft_iron_error_scale_free = softIronErrorScaleFree(final_estimate.W, final_truth.W);
@@ -230,6 +265,22 @@ CalibrationScore scoreCalibration(std::span<const double> t_s, std::span<const M
     s.hard_iron_step = hardIronStepRecovery(t_s, truth, s.direction_error_deg, scoring.heading_error_signed_rad);
   }
   return s;
+}
+
+}  // namespace
+
+CalibrationScore scoreCalibration(std::span<const double> t_s, std::span<const MagCalibration> estimates,
+                                  std::span<const MagCalibration> truth, std::span<const Eigen::Vector3d> h_B,
+                                  std::span<const Eigen::Vector3d> m_uT, std::span<const double> field_norm_uT,
+                                  const CalibrationScoring& scoring) {
+  return scoreCalibrationOf(t_s, estimates, truth, h_B, m_uT, field_norm_uT, scoring);
+}
+
+CalibrationScore scoreCalibration(std::span<const double> t_s, const CalibrationRows& estimates,
+                                  std::span<const MagCalibration> truth, std::span<const Eigen::Vector3d> h_B,
+                                  std::span<const Eigen::Vector3d> m_uT, std::span<const double> field_norm_uT,
+                                  const CalibrationScoring& scoring) {
+  return scoreCalibrationOf(t_s, estimates, truth, h_B, m_uT, field_norm_uT, scoring);
 }
 
 CalibrationScore scoreCalibration(std::span<const double> t_s, std::span<const MagCalibration> estimates,

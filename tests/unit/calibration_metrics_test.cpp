@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cmath>
+#include <vector>
 
 namespace imubench::eval {
 namespace {
@@ -266,6 +268,54 @@ TEST(ScoreCalibration, RawSphericityOfTwoReadings) {
   EXPECT_NEAR(c.raw.max_rel, (a - b) / (a + b), 1e-12);
   EXPECT_NEAR(c.calibrated.std_rel, 0.0, 1e-12);
   EXPECT_EQ(c.below_1deg.samples, 0.0);  // a single exact estimate is converged from the start
+}
+
+TEST(ScoreCalibration, EstimatesReadFromRowsScoreAsTheCalibrationsDo) {
+  // rows as a run keeps an estimator's channels: 14 values, V^ and W^ at scattered columns
+  const std::array<std::size_t, 12> columns = {13, 0, 7, 1, 2, 3, 5, 6, 8, 9, 10, 12};
+  constexpr std::size_t kRow = 14, kSamples = 200;
+  std::vector<double> rows(kRow * kSamples, -1.0);
+  std::vector<MagCalibration> estimates(kSamples), truth(kSamples);
+  std::vector<Eigen::Vector3d> h(kSamples), m(kSamples);
+  std::vector<double> t(kSamples), field_norm(kSamples);
+  for (std::size_t k = 0; k < kSamples; ++k) {
+    const double x = static_cast<double>(k);
+    truth[k] = {Eigen::Vector3d(1.0, 0.95, 1.02).asDiagonal(), {10, k < 120 ? -4.0 : 6.0, 2.5}};  // V steps
+    // converging from a rotated, offset start; the step is caught 10 samples late
+    estimates[k].W = rotZ(0.3 / (1.0 + x)) * truth[k].W;
+    estimates[k].V_uT = truth[k < 130 ? std::min<std::size_t>(k, 119) : k].V_uT + Eigen::Vector3d(5.0 / (1.0 + x), 0, 0);
+    for (std::size_t i = 0; i < 3; ++i) {
+      rows[k * kRow + columns[i]] = estimates[k].V_uT(static_cast<Eigen::Index>(i));
+      for (std::size_t j = 0; j < 3; ++j) {
+        rows[k * kRow + columns[3 + 3 * i + j]] = estimates[k].W(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+      }
+    }
+    h[k] = Eigen::Vector3d(50.0 * std::cos(0.05 * x), 50.0 * std::sin(0.05 * x), 20.0);
+    m[k] = truth[k].W * h[k] + truth[k].V_uT;
+    t[k] = 0.01 * x;
+    field_norm[k] = 70.0 - 23.0 / (1.0 + 0.1 * x);  // rises through the level (about 60)
+  }
+  const std::vector<double> heading(kSamples, 0.01);
+  const std::vector<std::uint8_t> mask(kSamples, 1);
+  const CalibrationScoring scoring{mask, 10, 3, heading};
+  const CalibrationRows from_rows(rows, kRow, columns);
+  ASSERT_EQ(from_rows.size(), kSamples);
+  EXPECT_EQ(from_rows[57].W, estimates[57].W);
+  EXPECT_EQ(from_rows[57].V_uT, estimates[57].V_uT);
+  const CalibrationScore a = scoreCalibration(t, estimates, truth, h, m, field_norm, scoring);
+  const CalibrationScore b = scoreCalibration(t, from_rows, truth, h, m, field_norm, scoring);
+  EXPECT_EQ(a.direction_error_deg, b.direction_error_deg);  // bit for bit
+  EXPECT_EQ(a.direction_error_rmse_deg, b.direction_error_rmse_deg);
+  EXPECT_EQ(a.hard_iron_error_uT, b.hard_iron_error_uT);
+  EXPECT_EQ(a.soft_iron_error_scale_free, b.soft_iron_error_scale_free);
+  EXPECT_EQ(a.calibrated.std_rel, b.calibrated.std_rel);
+  EXPECT_EQ(a.paper_convergence.samples, b.paper_convergence.samples);
+  EXPECT_EQ(a.below_2deg.samples, b.below_2deg.samples);
+  EXPECT_TRUE(std::isfinite(a.paper_convergence.samples));
+  EXPECT_TRUE(std::isfinite(a.below_2deg.samples));
+  EXPECT_TRUE(std::isfinite(a.hard_iron_step.below_2deg.samples));
+  EXPECT_EQ(a.hard_iron_step.below_2deg.samples, b.hard_iron_step.below_2deg.samples);
+  EXPECT_GT(a.direction_error_deg.front(), a.direction_error_deg[100]);  // not a constant series
 }
 
 }  // namespace

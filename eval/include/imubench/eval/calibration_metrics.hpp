@@ -20,6 +20,7 @@
 // attached mid-run); the "final" figures compare the final estimate with the final truth.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -34,6 +35,23 @@ struct MagCalibration {
   Eigen::Vector3d V_uT = Eigen::Vector3d::Zero();   ///< hard iron (uT)
 };
 
+/// Estimates held as rows of doubles and read in place, as a run keeps an estimator's diagnostics:
+/// row k (row_size values from rows[k * row_size]) has V^ at columns[0..2] and W^ row-major at
+/// columns[3..11]. Scoring them this way copies no calibration per sample (96 bytes each).
+class CalibrationRows {
+ public:
+  CalibrationRows(std::span<const double> rows, std::size_t row_size, const std::array<std::size_t, 12>& columns);
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  MagCalibration operator[](std::size_t k) const;
+  MagCalibration back() const { return (*this)[size_ - 1]; }
+
+ private:
+  std::span<const double> rows_;
+  std::size_t row_size_, size_;
+  std::array<std::size_t, 12> columns_;
+};
+
 /// Angle (rad, [0, pi]) between W^^-1 (W h_B + V - V^) and h_B. NaN if either vector is zero or
 /// not finite, or W^ is singular.
 double fieldDirectionErrorRad(const MagCalibration& estimate, const MagCalibration& truth, const Eigen::Vector3d& h_B);
@@ -45,6 +63,9 @@ std::vector<double> fieldDirectionErrorsDeg(std::span<const MagCalibration> esti
 /// The same against a truth per sample (truth[k] at sample k; a single one applies to every sample).
 std::vector<double> fieldDirectionErrorsDeg(std::span<const MagCalibration> estimates,
                                             std::span<const MagCalibration> truth, std::span<const Eigen::Vector3d> h_B);
+/// The same with the estimates read from rows.
+std::vector<double> fieldDirectionErrorsDeg(const CalibrationRows& estimates, std::span<const MagCalibration> truth,
+                                            std::span<const Eigen::Vector3d> h_B);
 
 /// RMS of values[k] over mask[k] != 0 (an empty mask takes every value). A NaN value makes it NaN
 /// (a diverged estimate cannot hide); NaN when nothing is scored.
@@ -149,6 +170,11 @@ struct CalibrationScoring {
 /// paper's convergence count on field_norm_uT (may be empty), the truth-based convergence and the
 /// recovery after a step of the true V. t_s, h_B and m_uT are sample-aligned.
 CalibrationScore scoreCalibration(std::span<const double> t_s, std::span<const MagCalibration> estimates,
+                                  std::span<const MagCalibration> truth, std::span<const Eigen::Vector3d> h_B,
+                                  std::span<const Eigen::Vector3d> m_uT, std::span<const double> field_norm_uT,
+                                  const CalibrationScoring& scoring);
+/// The same with the estimates read from rows.
+CalibrationScore scoreCalibration(std::span<const double> t_s, const CalibrationRows& estimates,
                                   std::span<const MagCalibration> truth, std::span<const Eigen::Vector3d> h_B,
                                   std::span<const Eigen::Vector3d> m_uT, std::span<const double> field_norm_uT,
                                   const CalibrationScoring& scoring);
