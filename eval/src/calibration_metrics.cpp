@@ -27,26 +27,29 @@ Eigen::Matrix3d unitDeterminant(const Eigen::Matrix3d& M) {
   return M / std::cbrt(det);
 }
 
-/// Appends |h| if h is finite (the vectors sphericity() counts).
-void appendNorm(std::vector<double>& norms, const Eigen::Vector3d& h) {
-  if (h.allFinite()) norms.push_back(h.norm());
-}
-
-/// sphericity() of the norms of the finite vectors.
-Sphericity sphericityOfNorms(const std::vector<double>& norms) {
+/// sphericity() of the finite vectors vector(k), k < n, read twice (for the mean, then the
+/// spread) rather than held: a day of readings would hold 8 bytes a sample for each set.
+template <class VectorAt>
+Sphericity sphericityOf(std::size_t n, const VectorAt& vector) {
   Sphericity s;
-  s.count = norms.size();
-  if (norms.empty()) return s;
   double sum = 0.0;
-  for (double r : norms) sum += r;
-  s.mean_norm_uT = sum / static_cast<double>(norms.size());
+  for (std::size_t k = 0; k < n; ++k) {
+    const Eigen::Vector3d h = vector(k);
+    if (!h.allFinite()) continue;
+    sum += h.norm();
+    ++s.count;
+  }
+  if (s.count == 0) return s;
+  s.mean_norm_uT = sum / static_cast<double>(s.count);
   double sum_sq = 0.0, max_dev = 0.0;
-  for (double r : norms) {
-    const double d = r - s.mean_norm_uT;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Eigen::Vector3d h = vector(k);
+    if (!h.allFinite()) continue;
+    const double d = h.norm() - s.mean_norm_uT;
     sum_sq += d * d;
     max_dev = std::max(max_dev, std::abs(d));
   }
-  s.std_rel = std::sqrt(sum_sq / static_cast<double>(norms.size())) / s.mean_norm_uT;
+  s.std_rel = std::sqrt(sum_sq / static_cast<double>(s.count)) / s.mean_norm_uT;
   s.max_rel = max_dev / s.mean_norm_uT;
   return s;
 }
@@ -133,21 +136,16 @@ double softIronShapeError(const Eigen::Matrix3d& W_hat, const Eigen::Matrix3d& W
 }
 
 Sphericity sphericity(std::span<const Eigen::Vector3d> h_uT) {
-  std::vector<double> norms;
-  norms.reserve(h_uT.size());
-  for (const auto& h : h_uT) appendNorm(norms, h);
-  return sphericityOfNorms(norms);
+  return sphericityOf(h_uT.size(), [&](std::size_t k) { return h_uT[k]; });
 }
 
 PaperConvergence paperConvergence(std::span<const Eigen::Vector3d> m_uT, const MagCalibration& final_estimate,
                                   std::span<const double> field_norm_uT, std::size_t start, std::size_t hold_samples) {
   PaperConvergence c;
   c.start = start;
-  std::vector<double> h_wv_norms;  // |h_wv|, not h_wv: a third of the memory
-  h_wv_norms.reserve(m_uT.size());
   const auto lu = final_estimate.W.partialPivLu();
-  for (const auto& m : m_uT) appendNorm(h_wv_norms, lu.solve(m - final_estimate.V_uT));
-  const Sphericity s = sphericityOfNorms(h_wv_norms);
+  const Sphericity s =
+      sphericityOf(m_uT.size(), [&](std::size_t k) -> Eigen::Vector3d { return lu.solve(m_uT[k] - final_estimate.V_uT); });
   if (s.count == 0) return c;
   c.mean_norm_uT = s.mean_norm_uT;
   c.std_norm_uT = s.std_rel * s.mean_norm_uT;
@@ -245,15 +243,14 @@ CalibrationScore scoreCalibrationOf(std::span<const double> t_s, const Estimates
   s.hard_iron_error_uT = hardIronErrorUt(final_estimate.V_uT, final_truth.V_uT);
   s.soft_iron_error_scale_free = softIronErrorScaleFree(final_estimate.W, final_truth.W);
   s.soft_iron_shape_error = softIronShapeError(final_estimate.W, final_truth.W);
-  std::vector<double> raw_norms, corrected_norms;
+  // the readings over the mask, raw and through the final estimate (a masked one counts as not finite)
+  const auto masked = [&mask](std::size_t k) { return !mask.empty() && (k >= mask.size() || mask[k] == 0); };
+  const Eigen::Vector3d skip = Eigen::Vector3d::Constant(kNaN);
   const auto lu = final_estimate.W.partialPivLu();
-  for (std::size_t k = 0; k < m_uT.size(); ++k) {
-    if (!mask.empty() && (k >= mask.size() || mask[k] == 0)) continue;
-    appendNorm(raw_norms, m_uT[k]);
-    appendNorm(corrected_norms, lu.solve(m_uT[k] - final_estimate.V_uT));
-  }
-  s.raw = sphericityOfNorms(raw_norms);
-  s.calibrated = sphericityOfNorms(corrected_norms);
+  s.raw = sphericityOf(m_uT.size(), [&](std::size_t k) -> Eigen::Vector3d { return masked(k) ? skip : m_uT[k]; });
+  s.calibrated = sphericityOf(m_uT.size(), [&](std::size_t k) -> Eigen::Vector3d {
+    return masked(k) ? skip : Eigen::Vector3d(lu.solve(m_uT[k] - final_estimate.V_uT));
+  });
   if (!field_norm_uT.empty()) {
     s.paper_convergence =
         paperConvergence(m_uT, final_estimate, field_norm_uT, scoring.calibration_start, scoring.paper_hold_samples);
