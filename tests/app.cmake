@@ -15,6 +15,7 @@ imubench_add_test(app_regression_test
   LIBS imubench_app)
 imubench_add_test(app_streamed_run_test
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/regression/streamed_run_test.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/unit/run_columns_test.cpp
   LIBS imubench_app)
 imubench_add_test(app_free_acceleration_run_test
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/regression/free_acceleration_run_test.cpp

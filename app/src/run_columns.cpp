@@ -5,14 +5,13 @@
 namespace imubench::app {
 
 RunColumns::RunColumns(const ColumnNeeds& needs_in, double t_first_s, double t_last_s, std::size_t expected_samples)
-    : needs(needs_in), euler_(t_first_s, t_last_s) {
+    : needs(needs_in), euler_(t_first_s, t_last_s), expected_samples_(expected_samples) {
   t_s.reserve(expected_samples);
   phase.reserve(expected_samples);
   if (needs.disturbance) disturbance.reserve(expected_samples);
   if (needs.mag) {
     h_B_uT.reserve(expected_samples);
     m_B_uT.reserve(expected_samples);
-    sensor.hard_iron_V_series_uT.reserve(expected_samples);
   }
   if (needs.gyro_bias) sensor.gyro_bias_B.reserve(expected_samples);
 }
@@ -26,11 +25,22 @@ void RunColumns::append(const TruthStream& truth, const ImuStream& imu, const si
     if (needs.mag) {
       h_B_uT.push_back(s.h_B);
       m_B_uT.push_back(imu[k].mag_B);
-      sensor.hard_iron_V_series_uT.push_back(series.hard_iron_V_series_uT[k]);
+      appendHardIron(series.hard_iron_V_series_uT[k]);
     }
     if (needs.gyro_bias) sensor.gyro_bias_B.push_back(series.gyro_bias_B[k]);
     if (needs.euler) euler_.add(s.t_s, s.q_WB);
   }
+}
+
+void RunColumns::appendHardIron(const Eigen::Vector3d& V_uT) {
+  std::vector<Eigen::Vector3d>& series = sensor.hard_iron_V_series_uT;
+  if (series.empty() && V_uT == sensor.hard_iron_V_uT) return;
+  if (series.empty()) {
+    // the first change: the samples before it had the constant V (t_s already holds this sample)
+    series.reserve(expected_samples_);
+    series.assign(t_s.size() - 1, sensor.hard_iron_V_uT);
+  }
+  series.push_back(V_uT);
 }
 
 void RunColumns::setConstants(sim::SensorTruth constants) {

@@ -34,8 +34,9 @@ struct RunColumns {
   std::vector<std::uint8_t> disturbance;    ///< with needs.disturbance
   std::vector<Eigen::Vector3d> h_B_uT;      ///< true field, with needs.mag
   std::vector<Eigen::Vector3d> m_B_uT;      ///< magnetometer readings, with needs.mag
-  /// The sensor's constants; its hard_iron_V_series_uT with needs.mag, gyro_bias_B with
-  /// needs.gyro_bias (the other series empty).
+  /// The sensor's constants; with needs.mag its hard_iron_V_series_uT once V has changed (empty
+  /// while every V so far is hard_iron_V_uT: 24 bytes a sample a run need not hold), gyro_bias_B
+  /// with needs.gyro_bias (the other series empty).
   sim::SensorTruth sensor;
   std::array<eval::Series, 3> truth_euler_deg;  ///< with needs.euler, after finish()
 
@@ -51,7 +52,10 @@ struct RunColumns {
   void finish();
 
  private:
+  void appendHardIron(const Eigen::Vector3d& V_uT);
+
   eval::EulerReducer euler_;
+  std::size_t expected_samples_;
 };
 
 /// The columns of a stream held whole (a batch's runs, tests): the truth of the kept samples, their
