@@ -28,6 +28,7 @@ add_library(imubench_app STATIC
   src/csv.cpp
   src/estimate_csv.cpp
   src/estimator_stepper.cpp
+  src/calibration_tracker.cpp
   src/numeric_csv.cpp
   src/json.cpp
   src/run_folder.cpp

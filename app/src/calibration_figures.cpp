@@ -13,8 +13,10 @@
 namespace imubench::app {
 namespace {
 
-/// The final V^, W^ of an estimator that exposes them (hard_iron_*_uT, soft_iron_rc channels).
+/// The final V^, W^ of an estimator that exposes them (tracked as it stepped, or its hard_iron_*_uT
+/// and soft_iron_rc channels).
 eval::MagCalibration finalCalibration(const EstimatorResult& r) {
+  if (r.tracked_calibration) return r.tracked_calibration->final_estimate;  // a streamed run
   eval::MagCalibration c;
   const char* axes[] = {"x", "y", "z"};
   for (int i = 0; i < 3; ++i) {

@@ -18,19 +18,21 @@ namespace {
 // Memory model of a run (runScenario() streams its stages in chunks and holds per sample only the
 // columns its whole-series scores and figures read, run_columns.hpp), set against the peak RSS
 // (/usr/bin/time) with PNGs of static_day (8,640,001 samples, mahony6, no magnetometer columns:
-// 184 MB), static_long (720,001 samples, the same) and paper_desk_rotation_9axis (67,001 samples,
-// 8 estimators, 40 channels kept, the magnetometer and the stream for the two fitted estimators):
+// 184 MB), static_long (720,001 samples, the same), static_day with paper (20 channels kept and the
+// magnetometer) and paper_desk_rotation_9axis (67,001 samples, 8 estimators, 40 channels kept, the
+// magnetometer and the stream for the two fitted estimators):
 // the time and phase columns and a figure's transient, the readings and true field (and V) when
 // the run reads the magnetometer, the kept stream when *_ellipsoid estimators step after it, and
 // per estimator its heading errors, the channels it keeps (keptInMemory(): its est_*.csv is
 // streamed, the other channels are never held, each kept one copied once for a score or figure)
-// and, for one that calibrates, its per-sample estimates while it is scored. It errs high.
+// and, for one that calibrates, its direction error and field norm while it is scored (its W^ and
+// V^ are read where they are kept). It errs high.
 constexpr double kBaseBytes = 64e6;                    // the process before the run: libraries, model
 constexpr double kBytesPerSample = 16.0;               // t, phase, labels
 constexpr double kBytesPerMagSample = 96.0;            // m_B, h_B, V; the scoring mask
 constexpr double kBytesPerKeptStreamSample = 128.0;    // the imu sample and true attitude, for the fitted
 constexpr double kBytesPerEstimatorSample = 16.0;      // signed and unsigned heading error
-constexpr double kBytesPerCalibratingSample = 112.0;   // W^, V^ and the direction error while scored
+constexpr double kBytesPerCalibratingSample = 24.0;    // the direction error and |h^| while scored
 constexpr double kBytesPerChannelSample = 16.0;        // a kept diagnostic value and its copy for scoring
 constexpr double kBytesPerSegment = 1024.0;          // expanded timeline and its seeded data
 constexpr double kChannelsUnknown = 32.0;            // kept channels assumed when not constructed
@@ -52,12 +54,12 @@ std::string durationText(double seconds) {
 /// An exact integer while it is one (below 2^53), else three digits.
 std::string countText(double n) { return formatNumber(n < 9e15 ? "%.0f" : "%.3g", n); }
 
-/// The channels of spec a run keeps in memory (keptInMemory(), with plots: the larger count).
+/// The channels of spec a run keeps in memory (keptWhenStreamed(), with plots: the larger count).
 double channelsOf(const EstimatorSpec& spec, bool construct) {
   if (!construct) return kChannelsUnknown;
   const auto names = makeEstimator(spec)->diagnosticNames();
   return static_cast<double>(
-      std::count_if(names.begin(), names.end(), [](std::string_view name) { return keptInMemory(std::string(name), true); }));
+      std::count_if(names.begin(), names.end(), [](std::string_view name) { return keptWhenStreamed(std::string(name), true); }));
 }
 
 /// Whether an estimator of spec exposes V^ and W^ (assumed without constructing it).

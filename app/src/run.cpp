@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "imubench/app/calibration_figures.hpp"
+#include "imubench/app/calibration_tracker.hpp"
 #include "imubench/app/csv.hpp"
 #include "imubench/app/estimate_csv.hpp"
 #include "imubench/app/estimator_stepper.hpp"
@@ -250,7 +251,23 @@ void scoreEstimator(EstimatorResult& r, const RunColumns& c, const eval::EvalPar
   }
 
   const std::size_t samples = r.heading_error_signed_rad.size();
-  if (samples == 0 || !exposesCalibration(r.diagnostic_names)) return;
+  const bool tracked = r.tracked_calibration.has_value();
+  if (samples == 0 || !(tracked || exposesCalibration(r.diagnostic_names))) return;
+  const std::size_t n = std::min(tracked ? r.tracked_calibration->direction_error_deg.size() : samples, t.size());
+  const auto mask = eval::scoringMask(t, params.warmup_s);
+  const eval::PaperCountWindow count = eval::paperCountWindow(t, c.phase, window);
+  const eval::CalibrationScoring scoring{std::span(mask).first(n), count.start, count.hold_samples,
+                                         std::span(r.heading_error_signed_rad).first(n)};
+  const std::vector<eval::MagCalibration> truth = effectiveMagCalibrations(c.sensor);
+  const std::vector<double> field_norm = r.channel("field_norm_uT");
+  if (tracked) {
+    TrackedCalibration& track = *r.tracked_calibration;
+    track.direction_error_deg.resize(n);
+    r.calibration = eval::scoreCalibration(std::span(t).first(n), std::move(track.direction_error_deg),
+                                           track.final_estimate, truth, std::span(c.m_B_uT).first(n), field_norm,
+                                           scoring);
+    return;
+  }
   // V^ then W^ row-major, read from the rows in place (not copied out, 96 bytes a sample)
   std::array<std::size_t, 12> column{};
   for (std::size_t i = 0; i < column.size(); ++i) {
@@ -258,15 +275,9 @@ void scoreEstimator(EstimatorResult& r, const RunColumns& c, const eval::EvalPar
     column[i] = static_cast<std::size_t>(std::find(names.begin(), names.end(), calibrationChannels()[i]) - names.begin());
   }
   const std::size_t m = r.diagnostic_names.size();
-  const std::size_t n = std::min(samples, t.size());
   const eval::CalibrationRows estimates(std::span(r.diagnostics).first(n * m), m, column);
-  const auto mask = eval::scoringMask(t, params.warmup_s);
-  const eval::PaperCountWindow count = eval::paperCountWindow(t, c.phase, window);
-  const eval::CalibrationScoring scoring{std::span(mask).first(n), count.start, count.hold_samples,
-                                         std::span(r.heading_error_signed_rad).first(n)};
-  r.calibration = eval::scoreCalibration(std::span(t).first(n), estimates, effectiveMagCalibrations(c.sensor),
-                                         std::span(c.h_B_uT).first(n), std::span(c.m_B_uT).first(n),
-                                         r.channel("field_norm_uT"), scoring);
+  r.calibration = eval::scoreCalibration(std::span(t).first(n), estimates, truth, std::span(c.h_B_uT).first(n),
+                                         std::span(c.m_B_uT).first(n), field_norm, scoring);
 }
 
 void scoreEstimator(EstimatorResult& r, const TruthStream& truth, const ImuStream& imu,
@@ -373,6 +384,11 @@ bool keptInMemory(const std::string& channel, bool plots) {
     return std::find(list.begin(), list.end(), channel) != list.end();
   };
   return in(scoredChannels()) || (plots && in(figureChannels()));
+}
+
+bool keptWhenStreamed(const std::string& channel, bool plots) {
+  const auto& calibration = calibrationChannels();
+  return keptInMemory(channel, plots) && std::find(calibration.begin(), calibration.end(), channel) == calibration.end();
 }
 
 std::vector<EstimatorResult> runEstimators(const Scenario& scenario, const Measurement& m,
@@ -489,14 +505,31 @@ bool streamsWithFit(const Scenario& scenario) {
 
 namespace {
 
-/// An estimator stepping with the stream, and its scores as it goes.
+/// An estimator stepping over a run's stream, and its scores as it goes (its calibration too, when
+/// it exposes one: its V^ and W^ channels are not kept).
 struct SteppingEstimator {
-  template <class Keep>
-  SteppingEstimator(const EstimatorSpec& spec, const Keep& keep, const fs::path& csv, const RunColumns& columns,
+  SteppingEstimator(const EstimatorSpec& spec, bool plots, const fs::path& csv, const RunColumns& columns,
                     double t_first_s, double t_last_s, const eval::EvalParams& params, std::size_t samples)
-      : stepper(spec, keep, csv, samples), scorer(columns, t_first_s, t_last_s, params, samples) {}
+      : stepper(spec, [plots](const std::string& name) { return keptWhenStreamed(name, plots); }, csv, samples),
+        scorer(columns, t_first_s, t_last_s, params, samples),
+        calibration(CalibrationTracker::of(stepper.rowNames(), columns, samples)) {}
+
+  /// Steps into the next sample (the columns' sample k, the tracker's k) against its true attitude.
+  void step(const ImuSample& sample, double dt_s, double t_s, Phase phase, const Eigen::Quaterniond& q_true_WB) {
+    scorer.add(t_s, phase, q_true_WB, stepper.step(sample, dt_s));
+    if (calibration) calibration->add(stepper.row());
+  }
+  /// The result with every score taken as it stepped.
+  EstimatorResult finish() {
+    EstimatorResult r = stepper.finish();
+    scorer.finishInto(r);
+    if (calibration) calibration->finishInto(r);
+    return r;
+  }
+
   EstimatorStepper stepper;
   EstimateScorer scorer;
+  std::optional<CalibrationTracker> calibration;
 };
 
 /// What the streamed stages leave behind: the columns, the estimators that stepped with the stream
@@ -538,7 +571,6 @@ StreamedStages streamStages(const Scenario& scenario, const RunOptions& options,
     out.kept_imu.reserve(shape.samples);
     out.kept_q_true.reserve(shape.samples);
   }
-  const auto keep = [&options](const std::string& name) { return keptInMemory(name, options.plots); };
   const double nominal_dt_s = 1.0 / scenario.simulation.sample_rate_hz;
 
   const std::unique_ptr<Progress> live = stageProgress(options, run_start, "simulate and estimate", shape.samples);
@@ -569,8 +601,9 @@ StreamedStages streamStages(const Scenario& scenario, const RunOptions& options,
       out.columns.emplace(needs, truth.front().t_s, shape.t_last_s, shape.samples);
       out.columns->setConstants(sensor.constants());
       for (const auto& spec : stepping_specs) {
-        out.stepping.push_back(std::make_unique<SteppingEstimator>(spec, keep, dir / ("est_" + spec.name + ".csv"),
-                                                                   *out.columns, truth.front().t_s, shape.t_last_s,
+        out.stepping.push_back(std::make_unique<SteppingEstimator>(spec, options.plots,
+                                                                   dir / ("est_" + spec.name + ".csv"), *out.columns,
+                                                                   truth.front().t_s, shape.t_last_s,
                                                                    scenario.evaluation, shape.samples));
       }
     }
@@ -588,9 +621,7 @@ StreamedStages streamStages(const Scenario& scenario, const RunOptions& options,
       if (j == 0) return imuRows(imu_csv, imu);
       if (j == 1) return truthRows(truth_csv, truth, measured.series);
       SteppingEstimator& e = *out.stepping[j - 2];
-      for (std::size_t k = 0; k < imu.size(); ++k) {
-        e.scorer.add(truth[k].t_s, truth[k].phase, truth[k].q_WB, e.stepper.step(imu[k], dt_s[k]));
-      }
+      for (std::size_t k = 0; k < imu.size(); ++k) e.step(imu[k], dt_s[k], truth[k].t_s, truth[k].phase, truth[k].q_WB);
     });
     out.estimate_s += secondsSince(t0);
   }
@@ -608,7 +639,6 @@ std::vector<EstimatorResult> finishEstimators(const Scenario& scenario, const Ru
                                               const fs::path& dir, const EstimatorPlan& plan, StreamedStages& s,
                                               unsigned threads) {
   const RunColumns& columns = *s.columns;
-  const auto keep = [&options](const std::string& name) { return keptInMemory(name, options.plots); };
   const double nominal_dt_s = 1.0 / scenario.simulation.sample_rate_hz;
   std::vector<EstimatorResult> results(plan.run.size());
   std::vector<std::size_t> stepped(plan.run.size(), 0);  // index into s.stepping, of those that stepped
@@ -618,20 +648,17 @@ std::vector<EstimatorResult> finishEstimators(const Scenario& scenario, const Ru
   parallelFor(plan.run.size(), threads, [&](std::size_t i) {
     const EstimatorSpec& spec = plan.run[i];
     if (spec.fixedCalibration() == nullptr) {
-      SteppingEstimator& e = *s.stepping[stepped[i]];
-      results[i] = e.stepper.finish();
-      e.scorer.finishInto(results[i]);
+      results[i] = s.stepping[stepped[i]]->finish();
       return;
     }
     const ImuStream& imu = s.kept_imu;
-    EstimatorStepper stepper(spec, keep, dir / ("est_" + spec.name + ".csv"), imu.size());
-    EstimateScorer scorer(columns, columns.t_s.front(), s.shape.t_last_s, scenario.evaluation, imu.size());
+    SteppingEstimator e(spec, options.plots, dir / ("est_" + spec.name + ".csv"), columns, columns.t_s.front(),
+                        s.shape.t_last_s, scenario.evaluation, imu.size());
     for (std::size_t k = 0; k < imu.size(); ++k) {
       const double dt = k == 0 ? nominal_dt_s : imu[k].t_s - imu[k - 1].t_s;  // stampSteps()'s rule
-      scorer.add(columns.t_s[k], columns.phase[k], s.kept_q_true[k], stepper.step(imu[k], dt));
+      e.step(imu[k], dt, columns.t_s[k], columns.phase[k], s.kept_q_true[k]);
     }
-    results[i] = stepper.finish();
-    scorer.finishInto(results[i]);
+    results[i] = e.finish();
   });
   s.stepping.clear();
   s.kept_imu = {};

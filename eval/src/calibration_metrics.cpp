@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "imubench/eval/stop_deviation.hpp"
 
@@ -78,6 +79,10 @@ double fieldDirectionErrorRad(const MagCalibration& estimate, const MagCalibrati
   return angleRad(lu.solve(m_uT - estimate.V_uT), h_B);
 }
 
+double fieldDirectionErrorDeg(const MagCalibration& estimate, const MagCalibration& truth, const Eigen::Vector3d& h_B) {
+  return fieldDirectionErrorRad(estimate, truth, h_B) * kRadToDeg;
+}
+
 namespace {
 
 /// fieldDirectionErrorsDeg() of estimates held as MagCalibrations or read from rows.
@@ -91,7 +96,7 @@ std::vector<double> directionErrorsDeg(const Estimates& estimates, std::span<con
   for (std::size_t k = 0; k < n; ++k) {
     const MagCalibration& e = estimates.size() == 1 ? estimates[0] : estimates[k];
     const MagCalibration& w = truth.size() == 1 ? truth[0] : truth[k];
-    error_deg[k] = fieldDirectionErrorRad(e, w, h_B[k]) * kRadToDeg;
+    error_deg[k] = fieldDirectionErrorDeg(e, w, h_B[k]);
   }
   return error_deg;
 }
@@ -233,12 +238,36 @@ CalibrationScore scoreCalibrationOf(std::span<const double> t_s, const Estimates
                                     std::span<const MagCalibration> truth, std::span<const Eigen::Vector3d> h_B,
                                     std::span<const Eigen::Vector3d> m_uT, std::span<const double> field_norm_uT,
                                     const CalibrationScoring& scoring) {
+  if (estimates.empty() || truth.empty()) return {};
+  return scoreCalibration(t_s, directionErrorsDeg(estimates, truth, h_B), estimates.back(), truth, m_uT,
+                          field_norm_uT, scoring);
+}
+
+}  // namespace
+
+CalibrationScore scoreCalibration(std::span<const double> t_s, std::span<const MagCalibration> estimates,
+                                  std::span<const MagCalibration> truth, std::span<const Eigen::Vector3d> h_B,
+                                  std::span<const Eigen::Vector3d> m_uT, std::span<const double> field_norm_uT,
+                                  const CalibrationScoring& scoring) {
+  return scoreCalibrationOf(t_s, estimates, truth, h_B, m_uT, field_norm_uT, scoring);
+}
+
+CalibrationScore scoreCalibration(std::span<const double> t_s, const CalibrationRows& estimates,
+                                  std::span<const MagCalibration> truth, std::span<const Eigen::Vector3d> h_B,
+                                  std::span<const Eigen::Vector3d> m_uT, std::span<const double> field_norm_uT,
+                                  const CalibrationScoring& scoring) {
+  return scoreCalibrationOf(t_s, estimates, truth, h_B, m_uT, field_norm_uT, scoring);
+}
+
+CalibrationScore scoreCalibration(std::span<const double> t_s, std::vector<double> direction_error_deg,
+                                  const MagCalibration& final_estimate, std::span<const MagCalibration> truth,
+                                  std::span<const Eigen::Vector3d> m_uT, std::span<const double> field_norm_uT,
+                                  const CalibrationScoring& scoring) {
   CalibrationScore s;
-  if (estimates.empty() || truth.empty()) return s;
-  const MagCalibration final_estimate = estimates.back();
+  if (truth.empty()) return s;
   const MagCalibration& final_truth = truth.back();
   const auto mask = scoring.mask;
-  s.direction_error_deg = directionErrorsDeg(estimates, truth, h_B);
+  s.direction_error_deg = std::move(direction_error_deg);
   s.direction_error_rmse_deg = rmsOverMask(s.direction_error_deg, mask);
   s.hard_iron_error_uT = hardIronErrorUt(final_estimate.V_uT, final_truth.V_uT);
   s.soft_iron_error_scale_free = softIronErrorScaleFree(final_estimate.W, final_truth.W);
@@ -262,22 +291,6 @@ CalibrationScore scoreCalibrationOf(std::span<const double> t_s, const Estimates
     s.hard_iron_step = hardIronStepRecovery(t_s, truth, s.direction_error_deg, scoring.heading_error_signed_rad);
   }
   return s;
-}
-
-}  // namespace
-
-CalibrationScore scoreCalibration(std::span<const double> t_s, std::span<const MagCalibration> estimates,
-                                  std::span<const MagCalibration> truth, std::span<const Eigen::Vector3d> h_B,
-                                  std::span<const Eigen::Vector3d> m_uT, std::span<const double> field_norm_uT,
-                                  const CalibrationScoring& scoring) {
-  return scoreCalibrationOf(t_s, estimates, truth, h_B, m_uT, field_norm_uT, scoring);
-}
-
-CalibrationScore scoreCalibration(std::span<const double> t_s, const CalibrationRows& estimates,
-                                  std::span<const MagCalibration> truth, std::span<const Eigen::Vector3d> h_B,
-                                  std::span<const Eigen::Vector3d> m_uT, std::span<const double> field_norm_uT,
-                                  const CalibrationScoring& scoring) {
-  return scoreCalibrationOf(t_s, estimates, truth, h_B, m_uT, field_norm_uT, scoring);
 }
 
 CalibrationScore scoreCalibration(std::span<const double> t_s, std::span<const MagCalibration> estimates,

@@ -1,7 +1,8 @@
 // A run streams its stages chunk by chunk (runScenario()): its files must be the bytes of the
 // staged pipeline that holds every stage whole (simulateHandling(), measureSensor(),
 // estimateAndScore(), writeRunFiles(), what a batch calls), whatever the chunk size, with every
-// kind of estimator (stepping with the stream, fitted after it, calibrating), disturbances, the
+// kind of estimator (stepping with the stream, fitted after it, calibrating: its calibration scored
+// as it steps, against the rows the staged pipeline holds), disturbances, a hard-iron step, the
 // sensor's timing terms (held magnetometer readings, latency, jitter, dropped samples) and a run
 // whose calibration window holds no sample.
 
@@ -86,6 +87,15 @@ TEST(StreamedRun, WithTheSensorsTimingTerms) {
       "  timing: {mag_rate_hz: 50, mag_latency_s: 0.013, timestamp_jitter_s: 0.0004, drop_probability: 0.01}\n"
       "  mag:\n");
   expectStreamedEqualsStaged(text, "timing terms");
+}
+
+TEST(StreamedRun, WithAHardIronStep) {
+  // the true V changes at 12 s, in the chunk of 1,000 samples after the first: the columns hold V as
+  // a series from then on, and the calibration tracked as paper steps reads the V of each sample
+  const std::string text =
+      replaced(kShortScenario, "    hard_iron_uT: [25, -40, 15]\n",
+               "    hard_iron_uT: [25, -40, 15]\n    hard_iron_step_uT: [12, -8, 10]\n    hard_iron_step_time_s: 12\n");
+  expectStreamedEqualsStaged(text, "hard-iron step");
 }
 
 TEST(StreamedRun, WithoutACalibrationWindow) {

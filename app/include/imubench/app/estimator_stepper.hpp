@@ -8,7 +8,9 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "imubench/app/estimate_csv.hpp"
@@ -27,6 +29,9 @@ class EstimatorStepper {
 
   /// Feeds one sample, the step into it dt_s; returns the estimate after it.
   Eigen::Quaterniond step(const ImuSample& sample, double dt_s);
+  /// Every diagnostic channel's name, and its value after the last step (all of them, kept or not).
+  std::span<const std::string_view> rowNames() const { return estimator_->diagnosticNames(); }
+  std::span<const double> row() const { return row_; }
 
   /// The result so far: spec, the kept channels' names and values (q_WB and the scores left to the
   /// caller). Closes the csv; call once, at the end (throws std::runtime_error if writing failed).

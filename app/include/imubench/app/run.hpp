@@ -61,6 +61,13 @@ inline constexpr std::chrono::seconds kQuietProgress{2};
 
 class Progress;
 
+/// An estimator's calibration taken as it stepped (CalibrationTracker): what the scores read of
+/// its V^ and W^ channels, which a streamed run then does not hold (96 bytes a sample).
+struct TrackedCalibration {
+  std::vector<double> direction_error_deg;  ///< eval::fieldDirectionErrorDeg() at each sample (deg)
+  eval::MagCalibration final_estimate;      ///< V^ and W^ after the last sample
+};
+
 /// One estimator's output over the run and its scores.
 struct EstimatorResult {
   EstimatorSpec spec;
@@ -83,6 +90,9 @@ struct EstimatorResult {
   /// Calibration against the effective truth (W R_mis, V), for estimators that expose V^ and W^
   /// (hard_iron_*_uT and soft_iron_rc channels): the per-sample estimates, final figures at the end.
   std::optional<eval::CalibrationScore> calibration;
+  /// In a streamed run, for an estimator that exposes V^ and W^: the calibration as it stepped
+  /// (its V^ and W^ channels are then not among diagnostic_names).
+  std::optional<TrackedCalibration> tracked_calibration;
   double mag_calibrated_time_s = std::numeric_limits<double>::quiet_NaN();  ///< first time the calibration gate was open
   /// Attitude error inside and outside the free-acceleration phases (t >= warmup_s); reported only
   /// when free_accel.inside.samples_scored > 0.
@@ -222,6 +232,9 @@ struct EstimateOutput {
 /// True if a run keeps a diagnostic channel of its estimators in memory: its scores read it (the
 /// calibration channels, field_norm_uT, xi_m, mag_calibrated), or plots and a figure does.
 bool keptInMemory(const std::string& channel, bool plots);
+/// The same for a streamed run, whose estimators' calibrations are scored as they step
+/// (CalibrationTracker): keptInMemory() but the calibration channels.
+bool keptWhenStreamed(const std::string& channel, bool plots);
 
 /// True if a run holds the magnetometer readings and the true field whole (run_columns.hpp,
 /// ColumnNeeds::mag): an estimator exposes V^ and W^, or the calibration window can hold a sample

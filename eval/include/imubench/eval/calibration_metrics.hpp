@@ -56,6 +56,9 @@ class CalibrationRows {
 /// not finite, or W^ is singular.
 double fieldDirectionErrorRad(const MagCalibration& estimate, const MagCalibration& truth, const Eigen::Vector3d& h_B);
 
+/// fieldDirectionErrorRad() in degrees, as fieldDirectionErrorsDeg() gives it per sample.
+double fieldDirectionErrorDeg(const MagCalibration& estimate, const MagCalibration& truth, const Eigen::Vector3d& h_B);
+
 /// fieldDirectionErrorRad() per sample in degrees: estimates[k] against h_B[k] (the shorter length
 /// rules). A single estimate (size 1) is applied to every sample (the ellipsoid fit's case).
 std::vector<double> fieldDirectionErrorsDeg(std::span<const MagCalibration> estimates, const MagCalibration& truth,
@@ -176,6 +179,12 @@ CalibrationScore scoreCalibration(std::span<const double> t_s, std::span<const M
 /// The same with the estimates read from rows.
 CalibrationScore scoreCalibration(std::span<const double> t_s, const CalibrationRows& estimates,
                                   std::span<const MagCalibration> truth, std::span<const Eigen::Vector3d> h_B,
+                                  std::span<const Eigen::Vector3d> m_uT, std::span<const double> field_norm_uT,
+                                  const CalibrationScoring& scoring);
+/// The same from the direction error per sample, taken as the estimator stepped
+/// (fieldDirectionErrorDeg() of each estimate against the truth there), and the final estimate.
+CalibrationScore scoreCalibration(std::span<const double> t_s, std::vector<double> direction_error_deg,
+                                  const MagCalibration& final_estimate, std::span<const MagCalibration> truth,
                                   std::span<const Eigen::Vector3d> m_uT, std::span<const double> field_norm_uT,
                                   const CalibrationScoring& scoring);
 
