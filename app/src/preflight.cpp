@@ -18,18 +18,18 @@ namespace {
 // Memory model of a run (runScenario() streams its stages in chunks and holds per sample only the
 // columns its whole-series scores and figures read, run_columns.hpp), set against the peak RSS
 // (/usr/bin/time) with PNGs of static_day (8,640,001 samples, mahony6, no magnetometer columns:
-// 184 MB), static_long (720,001 samples, the same), static_day with paper (20 channels kept and the
-// magnetometer) and paper_desk_rotation_9axis (67,001 samples, 8 estimators, 40 channels kept, the
-// magnetometer and the stream for the two fitted estimators):
-// the time and phase columns and a figure's transient, the readings and true field (and V) when
-// the run reads the magnetometer, the kept stream when *_ellipsoid estimators step after it, and
-// per estimator its heading errors, the channels it keeps (keptInMemory(): its est_*.csv is
-// streamed, the other channels are never held, each kept one copied once for a score or figure)
-// and, for one that calibrates, its direction error and field norm while it is scored (its W^ and
-// V^ are read where they are kept). It errs high.
+// 181 MB), static_day_paper (the same with paper: 8 channels kept, the magnetometer, 1.54 GB),
+// static_long (720,001 samples) and paper_desk_rotation_9axis (67,001 samples, 8 estimators, the
+// magnetometer and the stream for the two fitted estimators): the time and phase columns and a
+// figure's transient; the readings and the true field when the run reads the magnetometer (V only
+// once it changes); the kept stream when *_ellipsoid estimators step after it; per estimator its
+// heading errors and the channels it keeps (keptWhenStreamed(): its est_*.csv is streamed, the
+// other channels are never held, each kept one copied once for a score or figure), and for one
+// that calibrates, its direction error and field norm while it is scored (its V^ and W^ are
+// scored as it steps, not held). It errs high.
 constexpr double kBaseBytes = 64e6;                    // the process before the run: libraries, model
 constexpr double kBytesPerSample = 16.0;               // t, phase, labels
-constexpr double kBytesPerMagSample = 96.0;            // m_B, h_B, V; the scoring mask
+constexpr double kBytesPerMagSample = 72.0;            // m_B, h_B; the scoring mask, a figure's norms
 constexpr double kBytesPerKeptStreamSample = 128.0;    // the imu sample and true attitude, for the fitted
 constexpr double kBytesPerEstimatorSample = 16.0;      // signed and unsigned heading error
 constexpr double kBytesPerCalibratingSample = 24.0;    // the direction error and |h^| while scored

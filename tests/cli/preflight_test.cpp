@@ -43,13 +43,22 @@ TEST(Preflight, TheShortScenarioPasses) {
   EXPECT_LT(cost.memory_bytes, 100e6);
 }
 
-// the model against the measured peak of a streamed day (README, "Cost": 184 MB, 1 estimator):
+// the model against the measured peak of a streamed day (README, "Cost": 181 MB, 1 estimator):
 // high, so that the check refuses no run that fits, but not so high that it would refuse a week
 TEST(Preflight, TheDayLongRunIsEstimatedAboveItsMeasuredPeakAndWithinTwiceIt) {
   const RunCost cost = estimateRunCost(loadScenario(fs::path(IMUBENCH_SOURCE_DIR) / "scenarios" / "static_day.yaml"));
   EXPECT_EQ(cost.samples, 8640001.0);
-  EXPECT_GT(cost.memory_bytes, 184e6) << cost.memory_bytes;
-  EXPECT_LT(cost.memory_bytes, 2.0 * 184e6) << cost.memory_bytes;
+  EXPECT_GT(cost.memory_bytes, 181e6) << cost.memory_bytes;
+  EXPECT_LT(cost.memory_bytes, 2.0 * 181e6) << cost.memory_bytes;
+}
+
+// the same for a nine-axis day (README, "Cost": 1.54 GB, paper's calibration scored over 24 h)
+TEST(Preflight, TheNineAxisDayIsEstimatedAboveItsMeasuredPeakAndWithinTwiceIt) {
+  const RunCost cost =
+      estimateRunCost(loadScenario(fs::path(IMUBENCH_SOURCE_DIR) / "scenarios" / "static_day_paper.yaml"));
+  EXPECT_EQ(cost.samples, 8640001.0);
+  EXPECT_GT(cost.memory_bytes, 1.54e9) << cost.memory_bytes;
+  EXPECT_LT(cost.memory_bytes, 2.0 * 1.54e9) << cost.memory_bytes;
 }
 
 TEST_F(BadInput, AMillionSecondRestIsRefusedWithItsEstimate) {
